@@ -1,0 +1,65 @@
+"""Reading measurement tables (CSV) with messages that name the file, line and column.
+
+Files may start with ``#`` comment lines; the first other line is the header.
+Column names carry their unit as a suffix (``pressure_bar``, ``shear_rate_1_per_s``):
+:func:`read_csv` returns the columns as given, the caller converts them to SI once.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from foamsmc.errors import InputError
+
+
+def read_csv(path: str | Path, required: list[str] | None = None, *,
+             prefix_columns: list[str] | None = None) -> dict[str, np.ndarray]:
+    """Read a numeric CSV table into ``{column: float array}``.
+
+    required:        columns that must be present (InputError naming the file otherwise)
+    prefix_columns:  prefixes of which at least one column must exist (e.g. ``["p_"]``)
+    Every cell must be a number; an empty cell is an error too.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("no such file", file=str(path))
+    rows, header, header_line = [], None, None
+    with path.open(newline="") as fh:
+        for lineno, row in enumerate(csv.reader(fh), start=1):
+            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+                continue
+            cells = [c.strip() for c in row]
+            if header is None:
+                header, header_line = cells, lineno
+                if len(set(header)) != len(header):
+                    raise InputError(f"duplicate column names in the header {header}",
+                                     file=str(path), line=lineno)
+                continue
+            if len(cells) != len(header):
+                raise InputError(f"expected {len(header)} values ({', '.join(header)}), "
+                                 f"found {len(cells)}", file=str(path), line=lineno)
+            values = []
+            for name, cell in zip(header, cells):
+                try:
+                    values.append(float(cell))
+                except ValueError:
+                    raise InputError(f"column '{name}': expected a number, got {cell!r}",
+                                     file=str(path), line=lineno) from None
+            rows.append(values)
+    if header is None:
+        raise InputError("empty table: no header line", file=str(path))
+    missing = [c for c in required or [] if c not in header]
+    if missing:
+        raise InputError(f"missing column(s) {missing}; the header (line {header_line}) has "
+                         f"{header}", file=str(path))
+    for pre in prefix_columns or []:
+        if not any(h.startswith(pre) for h in header):
+            raise InputError(f"expected at least one column named '{pre}...'; the header "
+                             f"(line {header_line}) has {header}", file=str(path))
+    if not rows:
+        raise InputError("the table has a header but no data rows", file=str(path))
+    data = np.array(rows, dtype=float)
+    return {name: data[:, i] for i, name in enumerate(header)}
