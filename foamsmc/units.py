@@ -45,9 +45,6 @@ EXAMPLE = {
     "heat transfer coefficient": "403 W/(m^2 K)", "area": "0.03 mm^2", "dimensionless": "0.6",
 }
 
-_OFFSET = {"degree_Celsius", "degree_Fahrenheit"}
-
-
 def parse(text: str | float, dimension: str) -> float:
     """Value of ``text`` in the SI unit of ``dimension`` (a key of :data:`SI`).
 
@@ -78,7 +75,7 @@ def parse(text: str | float, dimension: str) -> float:
         return float(q.to("").magnitude)
     if q.unitless:
         raise ValueError(f"expected {expected}: the unit is missing in {text!r}")
-    if dimension == "temperature difference" and str(q.units) in ("degree_Celsius", "degC", "°C"):
+    if dimension == "temperature difference" and q.units == ureg.degC:
         q = ureg.Quantity(q.magnitude, "delta_degC")
     try:
         return float(q.to(target).magnitude)
@@ -100,6 +97,6 @@ def to(value, unit: str):
     u = unit.replace(" ", "*")
     q = ureg.Quantity(1.0, u)
     base = q.to_base_units()
-    if str(q.units) in _OFFSET:  # absolute temperature: offset, not factor
+    if q.units in (ureg.degC, ureg.degF):  # absolute temperature: offset, not factor
         return ureg.Quantity(value, "K").to(u).magnitude
     return value / base.magnitude

@@ -1,0 +1,168 @@
+"""The `foamsmc` command: thin drivers over the package's modules."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from foamsmc import __version__, units
+from foamsmc.errors import InputError
+
+SET_HELP = ("override a value of the card/case, validated like the file: dotted.key=value, "
+            "e.g. --set friction.lambda='0 MPa s/m' (repeatable)")
+
+
+def _add_set(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help=SET_HELP)
+
+
+def _quantity(dimension: str):
+    def parse(text: str) -> float:
+        try:
+            return units.parse(text, dimension)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    parse.__name__ = dimension
+    return parse
+
+
+# ---------------------------------------------------------------- fit
+def cmd_fit_viscosity(a) -> None:
+    from foamsmc.characterization import viscosity
+    r = viscosity.run(a.csv, a.output, paper_curve=a.paper_curve, shear_rate_0=a.shear_rate_0)
+    _done(r, a.output)
+
+
+def cmd_fit_compaction(a) -> None:
+    from foamsmc.characterization import compaction
+    r = compaction.run(a.csv, a.output, reference=a.reference, p_max=a.p_max, levels=a.levels)
+    _done(r, a.output)
+
+
+def cmd_fit_friction(a) -> None:
+    from foamsmc.characterization import friction
+    r = friction.run(a.csv, a.output, min_drop=a.min_drop, v0=a.v0)
+    _done(r, a.output)
+
+
+def cmd_fit_thermal(a) -> None:
+    from foamsmc.characterization import thermal
+    r = thermal.run(a.csv, a.output, rho=a.density, cp=a.specific_heat, TM=a.mold_temperature,
+                    T0=a.initial_temperature)
+    _done(r, a.output)
+
+
+def _done(result, outdir) -> None:
+    print(result.report)
+    print(f"\nwrote {outdir}/{result.name}_fit.yaml, .png, .txt")
+
+
+# ---------------------------------------------------------------- material
+def cmd_material_show(a) -> None:
+    from foamsmc.config.material import load_material
+    from foamsmc.config.summary import describe_material
+    print(describe_material(load_material(a.card, a.overrides)))
+
+
+# ---------------------------------------------------------------- report
+def cmd_report(a) -> None:
+    from foamsmc.characterization.overview import characterization_report
+    characterization_report(a.data, a.output, card=a.card, overrides=a.overrides)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="foamsmc",
+        description="Compression molding of Sheet Molding Compound: material models, "
+                    "characterization fits, 1D press-rheometer model, OpenFOAM case pipeline.")
+    ap.add_argument("--version", action="version", version=f"foamsmc {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    # fit
+    fit = sub.add_parser("fit", help="fit material-card parameters to measurements",
+                         description="Fit material parameters; each fit writes NAME_fit.yaml "
+                                     "(a material-card fragment), NAME_fit.png and NAME_fit.txt.")
+    fsub = fit.add_subparsers(dest="fit", required=True, metavar="MODEL")
+
+    p = fsub.add_parser("viscosity", help="Cross-WLF-like viscosity from rheometer data",
+                        description="Fit D1, n, T*, alpha1, alpha2 (gamma_dot_0 fixed) to a CSV with "
+                                    "columns temperature_C, specimen, shear_rate_1_per_s, "
+                                    "viscosity_kPa_s.")
+    p.add_argument("csv", type=Path)
+    p.add_argument("--paper-curve", type=Path, help="CSV of a reference curve to compare with "
+                   "(temperature_C, shear_rate_1_per_s, viscosity_kPa_s)")
+    p.add_argument("--shear-rate-0", type=_quantity("rate"), default=0.1,
+                   help="fixed transition shear rate (default 0.1 1/s)")
+    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.set_defaults(func=cmd_fit_viscosity)
+
+    p = fsub.add_parser("compaction", help="compaction EOS table from 100 %% coverage trials",
+                        description="Average compaction trials (CSV: trial, hencky_strain, "
+                                    "pressure_bar) at fixed pressure levels into an EOS table.")
+    p.add_argument("csv", type=Path)
+    p.add_argument("--reference", type=Path, help="CSV (hencky_strain, pressure_bar) to compare with")
+    p.add_argument("--p-max", type=_quantity("pressure"), default=120e5,
+                   help="highest pressure level (default 120 bar)")
+    p.add_argument("--levels", type=int, default=20, help="number of pressure levels (default 20)")
+    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.set_defaults(func=cmd_fit_compaction)
+
+    p = fsub.add_parser("friction", help="power-law mold friction from sensor pressures",
+                        description="Friction stress from pressure differences of adjacent "
+                                    "sensors in plug flow (CSV: time_s, gap_mm, p_<x>mm_bar ...); "
+                                    "fits lambda and m.")
+    p.add_argument("csv", type=Path)
+    p.add_argument("--min-drop", type=_quantity("pressure"), default=5e5,
+                   help="use sensor pairs whose pressure drop exceeds this (default 5 bar)")
+    p.add_argument("--v0", type=_quantity("velocity"), default=1e-3,
+                   help="reference velocity of the law (default 1 mm/s)")
+    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.set_defaults(func=cmd_fit_friction)
+
+    p = fsub.add_parser("thermal", help="conductivity and gap conductance from thermocouples",
+                        description="Fit kappa and k of 1D conduction with Robin contact at the "
+                                    "mold and an adiabatic top to thermocouple histories.")
+    p.add_argument("csv", type=Path)
+    p.add_argument("--density", type=_quantity("density"), default=1480.0)
+    p.add_argument("--specific-heat", type=_quantity("specific heat"), default=1530.0)
+    p.add_argument("--mold-temperature", type=_quantity("temperature"), default=418.15)
+    p.add_argument("--initial-temperature", type=_quantity("temperature"), default=297.15)
+    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.set_defaults(func=cmd_fit_thermal)
+
+    # material
+    mat = sub.add_parser("material", help="inspect material cards")
+    msub = mat.add_subparsers(dest="material", required=True, metavar="ACTION")
+    p = msub.add_parser("show", help="validate a card and print its values in SI and derived "
+                                     "quantities", description="Validate a material card (a "
+                                     "built-in name or a path) and print it.")
+    p.add_argument("card", nargs="?", default="UPPH-GF-SMC")
+    _add_set(p)
+    p.set_defaults(func=cmd_material_show)
+
+    # report
+    p = sub.add_parser("report", help="characterization report of a material card",
+                       description="Run the characterization fits on the measured data and plot "
+                                   "the card's models: the main job until a case solver runs.")
+    p.add_argument("--data", type=Path, default=Path("data"), help="folder of measured data")
+    p.add_argument("--card", default="UPPH-GF-SMC")
+    _add_set(p)
+    p.add_argument("-o", "--output", type=Path, default=Path("results/characterization"))
+    p.set_defaults(func=cmd_report)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        args.func(args)
+    except InputError as exc:
+        print(f"foamsmc: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,213 @@
+"""The material card: a YAML file of the SMC's properties with units written as
+engineers write them.  Validated into SI floats; see docs/material_card.md.
+
+Built-in cards live in ``foamsmc/cards/`` and are referred to by name
+(``UPPH-GF-SMC``, the default); any other card by its path.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import pydantic
+
+from foamsmc import units
+from foamsmc.config.quantity import Q, Strict
+from foamsmc.config.yamlio import Document
+from foamsmc.errors import InputError
+from foamsmc.materials import compaction, friction, viscosity
+from foamsmc.orientation.closures import CLOSURES
+
+CARDS = Path(__file__).resolve().parent.parent / "cards"
+DEFAULT_CARD = "UPPH-GF-SMC"
+
+
+class Viscosity(Strict):
+    """Cross-WLF-like paste viscosity (physics notes 1.1)."""
+
+    model: Literal["cross_wlf"] = "cross_wlf"
+    D1: Q("viscosity", gt=0)
+    shear_rate_0: Q("rate", gt=0)
+    n: float = pydantic.Field(gt=0, le=1)
+    T_star: Q("temperature")
+    alpha1: float = pydantic.Field(ge=0)
+    alpha2: Q("temperature difference", gt=0)
+
+    def __call__(self, shear_rate, T):
+        """eta(gamma_dot [1/s], T [K]) in Pa s."""
+        return viscosity.cross_wlf(shear_rate, T, self.D1, self.shear_rate_0, self.n,
+                                   self.T_star, self.alpha1, self.alpha2)
+
+
+class EOSTable(Strict):
+    """One compaction table: inline columns, or a CSV file (hencky_strain, pressure_<unit>)."""
+
+    source: str = ""
+    hencky_strain: list[float] | None = None
+    pressure: list[float] | None = None
+    pressure_unit: str = "bar"
+    file: str | None = None
+
+    @pydantic.model_validator(mode="after")
+    def _one_form(self):
+        inline = self.hencky_strain is not None or self.pressure is not None
+        if inline == (self.file is not None):
+            raise ValueError("give either 'hencky_strain' and 'pressure' lists or a 'file'")
+        if inline and (self.hencky_strain is None or self.pressure is None):
+            raise ValueError("'hencky_strain' and 'pressure' must both be given")
+        units.parse(f"1 {self.pressure_unit}", "pressure")
+        return self
+
+    def arrays(self, base: Path | None) -> tuple[np.ndarray, np.ndarray]:
+        """(strain, pressure in Pa) of the table; a file is read relative to ``base``."""
+        if self.file is None:
+            scale = units.parse(f"1 {self.pressure_unit}", "pressure")
+            return np.asarray(self.hencky_strain), np.asarray(self.pressure) * scale
+        from foamsmc.tables import read_csv
+        path = Path(self.file) if base is None else base / self.file
+        cols = read_csv(path, ["hencky_strain"], prefix_columns=["pressure_"])
+        name = next(c for c in cols if c.startswith("pressure_"))
+        try:
+            scale = units.parse(f"1 {name[len('pressure_'):]}", "pressure")
+        except ValueError as exc:
+            raise InputError(f"column '{name}': {exc}", file=str(path)) from None
+        return cols["hencky_strain"], cols[name] * scale
+
+
+class Compaction(Strict):
+    """Tabulated compaction equation of state (physics notes 1.2)."""
+
+    table: str
+    interpolation: Literal["pchip", "linear"] = "pchip"
+    tension_modulus: Q("pressure", ge=0) = 0.0
+    tables: dict[str, EOSTable]
+
+    @pydantic.model_validator(mode="after")
+    def _check(self, info: pydantic.ValidationInfo):
+        if self.table not in self.tables:
+            raise ValueError(f"table '{self.table}' is not among the tables given "
+                             f"({', '.join(self.tables)})")
+        base = (info.context or {}).get("base")
+        for name, t in self.tables.items():
+            try:
+                compaction.check_table(*t.arrays(base))
+            except ValueError as exc:
+                raise ValueError(f"table '{name}': {exc}") from None
+        return self
+
+    def eos(self, base: Path | None = None) -> compaction.CompactionEOS:
+        """The selected table as a :class:`~foamsmc.materials.compaction.CompactionEOS`."""
+        return _eos(self.tables[self.table].arrays(base), self.interpolation, self.tension_modulus)
+
+
+def _eos(arrays, interpolation, tension_modulus):
+    return compaction.CompactionEOS(*arrays, interpolation=interpolation,
+                                    tension_modulus=tension_modulus)
+
+
+class Friction(Strict):
+    """Power-law hydrodynamic mold friction (physics notes 1.3)."""
+
+    model_config = pydantic.ConfigDict(populate_by_name=True)
+    model: Literal["power_law"] = "power_law"
+    lambda_: Q("friction coefficient", ge=0) = pydantic.Field(alias="lambda")
+    m: float = pydantic.Field(gt=0, le=2)
+    v0: Q("velocity", gt=0)
+    v_floor: Q("velocity", gt=0) | None = None
+
+    def stress(self, v_s):
+        """Friction shear stress (Pa) at slip velocity v_s (m/s)."""
+        return friction.friction_stress(v_s, self.lambda_, self.m, self.v0, self.v_floor)
+
+
+class Thermal(Strict):
+    """Transverse thermal properties (paper section 2.1)."""
+
+    specific_heat: Q("specific heat", gt=0)
+    conductivity: Q("conductivity", gt=0)
+    gap_conductance: Q("heat transfer coefficient", gt=0)
+
+
+class Fibers(Strict):
+    """Glass-fiber bundles and their orientation model (physics notes 1.4)."""
+
+    volume_fraction: float = pydantic.Field(gt=0, lt=1)
+    length: Q("length", gt=0)
+    bundle_area: Q("area", gt=0)
+    aspect_ratio: float | None = pydantic.Field(default=None, gt=1)
+    youngs_modulus: Q("pressure", gt=0)
+    shape_factor: float = pydantic.Field(default=1.0, ge=-1, le=1)
+    interaction: float = pydantic.Field(default=0.0, ge=0)
+    closure: str = "ibof"
+
+    @pydantic.field_validator("closure")
+    @classmethod
+    def _known_closure(cls, v):
+        if v not in CLOSURES:
+            raise ValueError(f"unknown closure {v!r}; expected one of {', '.join(CLOSURES)}")
+        return v
+
+    @property
+    def radius(self) -> float:
+        """Equivalent bundle radius R = sqrt(A_b/pi), m."""
+        return math.sqrt(self.bundle_area / math.pi)
+
+    @property
+    def r_p(self) -> float:
+        """Aspect ratio l/(2R), or the card's value."""
+        return self.aspect_ratio if self.aspect_ratio is not None else self.length / (2 * self.radius)
+
+    @property
+    def eta2_ratio(self) -> float:
+        """eta2/eta (Shaqfeh & Fredrickson)."""
+        return float(viscosity.eta2_ratio(self.volume_fraction, self.r_p))
+
+
+class Material(Strict):
+    """A whole material card."""
+
+    name: str
+    source: str = ""
+    density: Q("density", gt=0)
+    viscosity: Viscosity
+    compaction: Compaction
+    friction: Friction
+    thermal: Thermal
+    fibers: Fibers
+    _card_dir: Path | None = pydantic.PrivateAttr(default=None)
+
+    @functools.cached_property
+    def eos(self) -> compaction.CompactionEOS:
+        """The card's compaction equation of state."""
+        return self.compaction.eos(self._card_dir)
+
+
+def card_path(name_or_path: str | Path) -> Path:
+    """Path of a built-in card by name, or the given path."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return p
+    builtin = CARDS / f"{name_or_path}.yaml"
+    if builtin.is_file():
+        return builtin
+    known = ", ".join(sorted(c.stem for c in CARDS.glob("*.yaml")))
+    raise InputError(f"no material card named {str(name_or_path)!r}; built-in cards: {known}; "
+                     "or give the path of a .yaml card")
+
+
+def load_material(name_or_path: str | Path = DEFAULT_CARD,
+                  overrides: list[str] | None = None) -> Material:
+    """Read and validate a material card; ``overrides`` are ``dotted.key=value`` strings."""
+    path = card_path(name_or_path)
+    return material_from_document(Document.read(path).override(overrides), path.parent)
+
+
+def material_from_document(doc: Document, base: Path | None) -> Material:
+    """Validate a card document; EOS files are read relative to ``base``."""
+    mat = doc.validate(Material, base=base)
+    mat._card_dir = base
+    return mat

@@ -1,0 +1,126 @@
+"""Compaction equation of state of the SMC, p(rho), from a table (physics notes 1.2).
+
+The table gives the mold pressure over the Hencky strain E = ln(h/h0) measured at
+100 % mold coverage, where nothing flows sideways, so that rho/rho0 = h0/h and
+E = ln(rho0/rho) <= 0.  Pressures in Pa, densities in kg/m^3.
+
+- Between table points p(E) is interpolated monotonically (PCHIP by default,
+  or piecewise linear).
+- Beyond the last (most compressed) point it is extrapolated with the slope
+  the interpolant has there, so that p and dp/dE stay continuous.
+- For E > 0 (rho < rho0) the material carries no tension: p = 0, unless a
+  ``tension_modulus`` K > 0 is given, in which case p = -K E < 0 there.  A
+  small K regularises solvers that need a sound speed in the unloaded state.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+
+def check_table(strain, pressure) -> tuple[np.ndarray, np.ndarray]:
+    """Validated copies of an EOS table; raises ValueError saying which row is wrong.
+
+    Expected: at least two rows, strains <= 0 strictly decreasing, pressures
+    >= 0 strictly increasing (a compaction curve is monotone).
+    """
+    E = np.asarray(strain, dtype=float).ravel()
+    p = np.asarray(pressure, dtype=float).ravel()
+    if E.size != p.size:
+        raise ValueError(f"{E.size} strains but {p.size} pressures")
+    if E.size < 2:
+        raise ValueError("an EOS table needs at least two rows")
+    if not (np.all(np.isfinite(E)) and np.all(np.isfinite(p))):
+        raise ValueError("the table holds non-finite values")
+    if np.any(E > 0):
+        i = int(np.argmax(E > 0))
+        raise ValueError(f"row {i + 1}: Hencky strain {E[i]:g} > 0; compaction strains "
+                         "ln(h/h0) are <= 0")
+    for name, bad in (("Hencky strain must decrease", np.diff(E) >= 0),
+                      ("pressure must increase", np.diff(p) <= 0)):
+        if np.any(bad):
+            i = int(np.argmax(bad)) + 1
+            raise ValueError(f"row {i + 1}: the table is not monotonic ({name} strictly, "
+                             f"row {i}: E={E[i - 1]:g}, p={p[i - 1]:g}; "
+                             f"row {i + 1}: E={E[i]:g}, p={p[i]:g})")
+    if p[0] < 0:
+        raise ValueError(f"row 1: negative pressure {p[0]:g}")
+    return E, p
+
+
+class CompactionEOS:
+    """Tabulated p(E) with the extrapolation rules of the module docstring.
+
+    strain:          Hencky strains E_i <= 0, decreasing (-)
+    pressure:        pressures p_i >= 0, increasing (Pa)
+    interpolation:   "pchip" (monotone cubic) or "linear"
+    tension_modulus: K >= 0 (Pa) of the tension branch p = -K E for E > 0
+    """
+
+    def __init__(self, strain, pressure, interpolation: str = "pchip",
+                 tension_modulus: float = 0.0):
+        E, p = check_table(strain, pressure)
+        if interpolation not in ("pchip", "linear"):
+            raise ValueError(f"interpolation must be 'pchip' or 'linear', got {interpolation!r}")
+        if tension_modulus < 0:
+            raise ValueError("tension_modulus must be >= 0")
+        self.strain, self.table_pressure = E, p
+        self.interpolation, self.tension_modulus = interpolation, float(tension_modulus)
+        x = -E  # compressive strain, increasing
+        if interpolation == "pchip":
+            self._f = PchipInterpolator(x, p, extrapolate=False)
+            self._df = self._f.derivative()
+            self._end_slope = float(self._df(x[-1]))
+        else:
+            self._f = lambda s: np.interp(s, x, p)
+            slopes = np.diff(p) / np.diff(x)
+            self._df = lambda s: slopes[np.clip(np.searchsorted(x, s, side="right") - 1,
+                                                0, slopes.size - 1)]
+            self._end_slope = float(slopes[-1])
+        self._x_end, self._p_end, self._x0, self._p0 = x[-1], p[-1], x[0], p[0]
+
+    def pressure_of_strain(self, E):
+        """p(E) in Pa for Hencky strains E = ln(h/h0) = ln(rho0/rho)."""
+        x = -np.asarray(E, dtype=float)
+        inside = (x >= self._x0) & (x <= self._x_end)
+        p = np.where(inside, self._f(np.clip(x, self._x0, self._x_end)), 0.0)
+        p = np.where(x > self._x_end, self._p_end + self._end_slope * (x - self._x_end), p)
+        # Below the first table point (it is normally E = 0, p = 0): no tension, or K.
+        p = np.where(x < self._x0, self._p0 + self.tension_modulus * (x - self._x0), p)
+        return p if p.ndim else float(p)
+
+    def dpressure_dstrain(self, E):
+        """dp/dE in Pa (negative: compressing raises the pressure)."""
+        x = -np.asarray(E, dtype=float)
+        inside = (x >= self._x0) & (x <= self._x_end)
+        d = np.where(inside, self._df(np.clip(x, self._x0, self._x_end)), 0.0)
+        d = np.where(x > self._x_end, self._end_slope, d)
+        d = np.where(x < self._x0, self.tension_modulus, d)
+        d = -d
+        return d if d.ndim else float(d)
+
+    def pressure(self, rho, rho0):
+        """p(rho) in Pa for densities rho (kg/m^3) relative to the stack density rho0."""
+        return self.pressure_of_strain(np.log(rho0 / np.asarray(rho, dtype=float)))
+
+    def dpressure_ddensity(self, rho, rho0):
+        """dp/drho in Pa m^3/kg (= squared sound speed), from E = ln(rho0/rho)."""
+        rho = np.asarray(rho, dtype=float)
+        return -self.dpressure_dstrain(np.log(rho0 / rho)) / rho
+
+    def strain_of_pressure(self, p):
+        """Inverse: the Hencky strain E <= 0 at which the EOS gives pressure p >= 0 (Pa)."""
+        p = np.asarray(p, dtype=float)
+        xs = np.linspace(self._x0, self._x_end, 2001)
+        ps = np.asarray(self.pressure_of_strain(-xs))
+        x = np.where(p <= self._p_end, np.interp(p, ps, xs),
+                     self._x_end + (p - self._p_end) / self._end_slope)
+        if self.interpolation == "pchip":  # polish the tabulated inverse by Newton
+            for _ in range(3):
+                inside = p <= self._p_end
+                f = np.asarray(self.pressure_of_strain(-x)) - p
+                d = -np.asarray(self.dpressure_dstrain(-x))
+                x = np.where(inside & (d > 0), x - f / np.where(d > 0, d, 1.0), x)
+        E = -x
+        return E if E.ndim else float(E)
