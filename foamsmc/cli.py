@@ -43,14 +43,17 @@ def cmd_fit_compaction(a) -> None:
 
 def cmd_fit_friction(a) -> None:
     from foamsmc.characterization import friction
-    r = friction.run(a.csv, a.output, min_drop=a.min_drop, v0=a.v0)
+    options = {"dp_min": a.min_drop, "p_covered": a.p_covered, "v0": a.v0}
+    r = friction.run(a.csv, a.output, refine=not a.paper_method,
+                     **{k: v for k, v in options.items() if v is not None})
     _done(r, a.output)
 
 
 def cmd_fit_thermal(a) -> None:
     from foamsmc.characterization import thermal
-    r = thermal.run(a.csv, a.output, rho=a.density, cp=a.specific_heat, TM=a.mold_temperature,
-                    T0=a.initial_temperature)
+    options = {"rho": a.density, "cp": a.specific_heat, "TM": a.mold_temperature,
+               "T0": a.initial_temperature, "H": a.height}
+    r = thermal.run(a.csv, a.output, **{k: v for k, v in options.items() if v is not None})
     _done(r, a.output)
 
 
@@ -113,22 +116,28 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Friction stress from pressure differences of adjacent "
                                     "sensors in plug flow (CSV: time_s, gap_mm, p_<x>mm_bar ...); "
                                     "fits lambda and m.")
-    p.add_argument("csv", type=Path)
-    p.add_argument("--min-drop", type=_quantity("pressure"), default=5e5,
-                   help="use sensor pairs whose pressure drop exceeds this (default 5 bar)")
-    p.add_argument("--v0", type=_quantity("velocity"), default=1e-3,
-                   help="reference velocity of the law (default 1 mm/s)")
+    p.add_argument("csv", type=Path, nargs="+", help="one CSV per trial (pooled)")
+    p.add_argument("--min-drop", help="use sensor pairs whose pressure drop exceeds this "
+                   "(default '5 bar')")
+    p.add_argument("--p-covered", help="both sensors of a pair must read at least this "
+                   "(default '1 bar'): the flow front has passed them")
+    p.add_argument("--v0", help="reference velocity of the law (default '1 mm/s')")
+    p.add_argument("--paper-method", action="store_true",
+                   help="evaluate tau at the pair's mid-point only, as the paper does (biased "
+                        "by about -4 %% in lambda); the default refines against the law "
+                        "averaged over each pair")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
     p.set_defaults(func=cmd_fit_friction)
 
     p = fsub.add_parser("thermal", help="conductivity and gap conductance from thermocouples",
                         description="Fit kappa and k of 1D conduction with Robin contact at the "
                                     "mold and an adiabatic top to thermocouple histories.")
-    p.add_argument("csv", type=Path)
-    p.add_argument("--density", type=_quantity("density"), default=1480.0)
-    p.add_argument("--specific-heat", type=_quantity("specific heat"), default=1530.0)
-    p.add_argument("--mold-temperature", type=_quantity("temperature"), default=418.15)
-    p.add_argument("--initial-temperature", type=_quantity("temperature"), default=297.15)
+    p.add_argument("csv", type=Path, help="time_s and one T_<height>mm_C column per thermocouple")
+    p.add_argument("--density", help="stack density (default '1480 kg/m^3')")
+    p.add_argument("--specific-heat", help="(default '1530 J/(kg K)')")
+    p.add_argument("--mold-temperature", help="(default '145 degC')")
+    p.add_argument("--initial-temperature", help="(default '24 degC')")
+    p.add_argument("--height", help="stack height H (default '11 mm')")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
     p.set_defaults(func=cmd_fit_thermal)
 

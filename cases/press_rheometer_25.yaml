@@ -1,0 +1,43 @@
+# Press rheometer, 25 % mold coverage (Meyer et al. 2022, section 4):
+# 9 sheets of 200 x 450 mm, 8.5 mm high, in the 800 x 450 mm tool at 145 degC.
+name: press_rheometer_25
+description: press rheometer trial, 25 % coverage, 9 sheets 200 x 450 mm, 8.5 mm
+
+geometry:
+  tool_length: 800 mm
+  tool_width: 450 mm
+  stack_length: 200 mm
+  stack_height: 8.5 mm
+  sensors:              # pressure sensors on the centre line, x from the tool's closed end
+    P1: 32 mm
+    P2: 146 mm
+    P3: 248 mm
+    P5: 450 mm
+    P6: 552 mm
+    P7: 604 mm
+    P9: 709 mm
+
+material: UPPH-GF-SMC
+
+process:
+  mold_temperature: 145 degC
+  initial_temperature: 24 degC
+  preheat_time: 10 s    # on the bottom mold before the upper mold touches
+
+press:
+  profile:              # (gap, closing speed), linear in the gap, until max_force
+    - [10 mm, -1 mm/s]
+    - [0 mm, -1 mm/s]
+  max_force: 4400 kN    # nominal mold pressure 4400 kN / (0.8 m x 0.45 m) = 122 bar
+  controller: exact     # exact | pi | pi_paper
+  P_p: 0.5              # gains of the paper's discrete PI (controller: pi_paper)
+  P_i: 0.5
+
+numerics:
+  oned:
+    cells: 40
+    temperature: conduction
+
+output:
+  end_after_switch: 8 s
+  profile_times: [-1 s, 0 s, 0.5 s, 1 s, 2 s, 8 s]

@@ -1,0 +1,215 @@
+"""``foamsmc fit thermal``: conductivity kappa and gap conductance k from a heated stack.
+
+Paper section 2.1: a stack of ten 1.1 mm SMC sheets (H = 11 mm) lies on a
+mold at T_M = 145 degC, insulated elsewhere; thermocouples sit between the
+layers, T1 on the bottom surface (z = 0, between mold and stack).  The
+model is 1D conduction with a gap conductance at z = 0 and an adiabatic
+top, uniform T_0 = 24 degC at t = 0; rho and c_p are known.  kappa and k are
+fitted by least squares on all sensor histories with the exact eigen-series
+(:func:`foamsmc.materials.thermal.robin_slab_series`).
+
+Input CSV (``#`` comment lines allowed): a column ``time_s`` (s since the
+stack was placed on the mold) and one column per thermocouple named by its
+height above the mold surface, ``T_<z>mm_C`` (degC), e.g.::
+
+    time_s,T_0mm_C,T_1.1mm_C,T_2.2mm_C,T_3.3mm_C
+    0,24.0,24.0,24.0,24.0
+    10,61.2,30.5,24.9,24.1
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+from scipy import optimize
+
+from foamsmc import tables, units
+from foamsmc.characterization.report import FitResult
+from foamsmc.errors import InputError
+from foamsmc.materials.thermal import robin_slab_series
+
+#: The paper's fitted values (Table 2), SI.
+PAPER = {"conductivity": 0.163, "gap_conductance": 403.0}
+
+#: Known quantities of the experiment (paper section 2.1), SI; ``run`` options override them.
+DEFAULTS = {"rho": 1480.0, "cp": 1530.0, "TM": 418.15, "T0": 297.15, "H": 0.011}
+
+#: Engineers' form of each option of :func:`run` and its dimension for units.parse.
+OPTIONS = {"rho": "density", "cp": "specific heat", "TM": "temperature",
+           "T0": "temperature", "H": "length"}
+
+#: Sensor heights of the paper's stack: T1..T10 at (i - 1) * 1.1 mm; T9, T10 see no change.
+PAPER_SENSORS = np.arange(10) * 1.1e-3
+
+_SENSOR = re.compile(r"^T_(?P<z>\d+(?:\.\d*)?|\.\d+)mm_C$")
+
+
+def _celsius(T):
+    """K -> degC (through pint, which knows the offset)."""
+    return units.ureg.Quantity(np.asarray(T, dtype=float), "K").to("degC").magnitude
+
+
+def _kelvin(T):
+    """degC -> K."""
+    return units.ureg.Quantity(np.asarray(T, dtype=float), "degC").to("K").magnitude
+
+
+def sensor_column(z):
+    """CSV column name of a thermocouple at height z (m), e.g. ``T_1.1mm_C``."""
+    return f"T_{units.to(z, 'mm'):.6g}mm_C"
+
+
+def read(path):
+    """Read a thermocouple CSV: (times in s, sensor heights z in m, T in K of shape (n_t, n_z))."""
+    data = tables.read_csv(path, required=["time_s"], prefix_columns=["T_"])
+    z, T = [], []
+    for name, values in data.items():
+        if name == "time_s":
+            continue
+        m = _SENSOR.match(name)
+        if not m:
+            raise InputError("column in the header is neither 'time_s' nor a thermocouple "
+                             "'T_<height above the mold in mm>mm_C' such as 'T_1.1mm_C'",
+                             file=str(path), key=name)
+        z.append(float(m["z"]) * 1e-3)
+        T.append(_kelvin(values))
+    times = data["time_s"]
+    if np.any(np.diff(times) <= 0):
+        raise InputError("column 'time_s' must increase strictly", file=str(path), key="time_s")
+    order = np.argsort(z)
+    return times, np.array(z)[order], np.array(T).T[:, order]
+
+
+def write_csv(path, times, z, T, comment=""):
+    """Write histories T (K, shape (n_t, n_z)) at heights z (m) in the format :func:`read` reads."""
+    header = ",".join(["time_s"] + [sensor_column(zi) for zi in z])
+    lines = [f"# {c}" for c in comment.splitlines()] + [header]
+    lines += [",".join(f"{v:.6g}" for v in row) for row in np.column_stack([times, _celsius(T)])]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def model(times, z, kappa, k, rho=DEFAULTS["rho"], cp=DEFAULTS["cp"], TM=DEFAULTS["TM"],
+          T0=DEFAULTS["T0"], H=DEFAULTS["H"]):
+    """Modelled sensor histories T (K), shape (n_t, n_z): the exact series of paper section 2.1."""
+    t = np.asarray(times, dtype=float)[:, None]
+    return robin_slab_series(np.asarray(z, dtype=float)[None, :], t, H, kappa, k, rho, cp, T0, TM)
+
+
+def synthesize(times, z=PAPER_SENSORS[:8], kappa=PAPER["conductivity"], k=PAPER["gap_conductance"],
+               noise=0.01, seed=0, **known):
+    """Synthetic thermocouple histories (K), shape (n_t, n_z), for tests and documentation.
+
+    The exact model plus Gaussian noise of standard deviation
+    ``noise * (T_M - T_0)`` (additive, a fraction of the whole temperature
+    rise: 1 % is 1.21 K for the paper's 24 -> 145 degC).  ``known``: rho,
+    cp, TM, T0, H in SI (defaults :data:`DEFAULTS`).
+    """
+    p = {**DEFAULTS, **known}
+    T = model(times, z, kappa, k, **p)
+    rng = np.random.default_rng(seed)
+    return T + noise * (p["TM"] - p["T0"]) * rng.standard_normal(T.shape)
+
+
+def fit(times, z, T, *, kappa0=0.3, k0=200.0, **known) -> FitResult:
+    """Fit kappa (W/(m K)) and k (W/(m^2 K)) to histories T (K, (n_t, n_z)) at heights z (m).
+
+    Least squares on all samples (K) over log(kappa), log(k), which keeps
+    both positive and makes their very different scales comparable.
+    ``known``: rho, cp, TM, T0, H in SI (defaults :data:`DEFAULTS`, the paper's).
+    The standard errors come from the Jacobian at the optimum.
+    """
+    p = {**DEFAULTS, **known}
+    unknown = set(p) - set(DEFAULTS)
+    if unknown:
+        raise TypeError(f"unknown option(s) {sorted(unknown)}; expected {sorted(DEFAULTS)}")
+    times, z, T = (np.asarray(a, dtype=float) for a in (times, z, T))
+
+    def residual(x):
+        return (model(times, z, *np.exp(x), **p) - T).ravel()
+
+    sol = optimize.least_squares(residual, np.log([kappa0, k0]), x_scale=1.0, method="trf")
+    kappa, k = np.exp(sol.x)
+    rms = float(np.sqrt(np.mean(sol.fun**2)))
+    dof = max(sol.fun.size - 2, 1)
+    try:  # covariance of log-parameters = relative standard errors
+        cov = np.linalg.inv(sol.jac.T @ sol.jac) * (sol.fun @ sol.fun) / dof
+        rel_err = np.sqrt(np.diag(cov))
+    except np.linalg.LinAlgError:
+        rel_err = np.full(2, np.nan)
+    parameters = {"conductivity": float(kappa), "gap_conductance": float(k),
+                  "conductivity_rel_stderr": float(rel_err[0]),
+                  "gap_conductance_rel_stderr": float(rel_err[1]),
+                  "rms_residual": rms, "biot": float(k * p["H"] / kappa), **p}
+    fragment = {"thermal": {
+        "specific_heat": units.format(p["cp"], "J/(kg K)"),
+        "conductivity": units.format(kappa, "W/(m K)", digits=4),
+        "gap_conductance": units.format(k, "W/(m^2 K)", digits=4),
+    }}
+    return FitResult("thermal", parameters, fragment, _report(parameters, times, z),
+                     _figure(times, z, T, model(times, z, kappa, k, **p)))
+
+
+def _report(par, times, z):
+    rows = [("conductivity kappa", "conductivity", "W/(m K)"),
+            ("gap conductance k", "gap_conductance", "W/(m^2 K)")]
+    lines = ["Transverse thermal properties (paper section 2.1): 1D conduction, gap conductance",
+             "at the mold (z = 0), adiabatic top, fitted to all thermocouple histories.", "",
+             f"{'':22s}{'fitted':>20s}{'paper':>20s}{'difference':>12s}"]
+    for label, key, unit in rows:
+        v, ref = par[key], PAPER[key]
+        lines.append(f"{label:22s}{units.format(v, unit, 4):>20s}{units.format(ref, unit, 4):>20s}"
+                     f"{100 * (v / ref - 1):+11.1f}%   (+-{100 * par[key + '_rel_stderr']:.1f}%)")
+    lines += ["",
+              f"RMS residual: {par['rms_residual']:.3f} K over {len(times)} times x {len(z)} sensors"
+              f" ({times[0]:g} to {times[-1]:g} s)",
+              "sensor heights: " + ", ".join(f"{units.to(zi, 'mm'):g}" for zi in z) + " mm",
+              f"Biot number k H / kappa = {par['biot']:.1f}",
+              f"known: rho = {units.format(par['rho'], 'kg/m^3')}, "
+              f"c_p = {units.format(par['cp'], 'J/(kg K)')}, "
+              f"T_M = {_celsius(par['TM']):g} degC, T_0 = {_celsius(par['T0']):g} degC, "
+              f"H = {units.format(par['H'], 'mm')}"]
+    return "\n".join(lines)
+
+
+def _figure(times, z, T, T_fit):
+    """Measured (light solid) and fitted (dark dashed) histories per sensor, like the paper's figure."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(z)))
+    for j, c in enumerate(colors):
+        label = f"z = {units.to(z[j], 'mm'):g} mm"
+        ax.plot(times, _celsius(T[:, j]), color=c, alpha=0.45, lw=1.5, label=label)
+        ax.plot(times, _celsius(T_fit[:, j]), color=c, ls="--", lw=1.2)
+    ax.plot([], [], "k--", lw=1.2, label="fit")
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("temperature T (°C)")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def run(csv_path, outdir, **options) -> FitResult:
+    """Read ``csv_path``, fit, write ``thermal_fit.{yaml,txt,png}`` into ``outdir``.
+
+    ``options``: rho, cp, TM, T0, H as strings with units (e.g. ``TM="145 degC"``,
+    ``H="11 mm"``); missing ones take the paper's values (:data:`DEFAULTS`).
+    """
+    known = {}
+    for key, text in options.items():
+        if key not in OPTIONS:
+            raise InputError(f"unknown option; expected one of {', '.join(OPTIONS)}", key=key)
+        try:
+            known[key] = units.parse(text, OPTIONS[key])
+        except ValueError as exc:
+            raise InputError(str(exc), key=key) from None
+    times, z, T = read(csv_path)
+    H = known.get("H", DEFAULTS["H"])
+    if np.any(z > H) or np.any(z < 0):
+        raise InputError(f"sensor heights must lie in [0, H = {units.format(H, 'mm')}]",
+                         file=str(csv_path))
+    result = fit(times, z, T, **known)
+    result.write(outdir)
+    return result
