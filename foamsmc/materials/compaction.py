@@ -16,7 +16,7 @@ E = ln(rho0/rho) <= 0.  Pressures in Pa, densities in kg/m^3.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import PPoly, PchipInterpolator
 
 
 def check_table(strain, pressure) -> tuple[np.ndarray, np.ndarray]:
@@ -56,6 +56,9 @@ class CompactionEOS:
     pressure:        pressures p_i >= 0, increasing (Pa)
     interpolation:   "pchip" (monotone cubic) or "linear"
     tension_modulus: K >= 0 (Pa) of the tension branch p = -K E for E > 0
+
+    The whole curve, extrapolations included, is one piecewise polynomial in
+    the compressive strain -E, so an evaluation is a single vectorised call.
     """
 
     def __init__(self, strain, pressure, interpolation: str = "pchip",
@@ -69,35 +72,30 @@ class CompactionEOS:
         self.interpolation, self.tension_modulus = interpolation, float(tension_modulus)
         x = -E  # compressive strain, increasing
         if interpolation == "pchip":
-            self._f = PchipInterpolator(x, p, extrapolate=False)
-            self._df = self._f.derivative()
-            self._end_slope = float(self._df(x[-1]))
+            inner = PchipInterpolator(x, p)
+            c = inner.c
+            end_slope = float(inner.derivative()(x[-1]))
         else:
-            self._f = lambda s: np.interp(s, x, p)
             slopes = np.diff(p) / np.diff(x)
-            self._df = lambda s: slopes[np.clip(np.searchsorted(x, s, side="right") - 1,
-                                                0, slopes.size - 1)]
-            self._end_slope = float(slopes[-1])
-        self._x_end, self._p_end, self._x0, self._p0 = x[-1], p[-1], x[0], p[0]
+            c = np.vstack([np.zeros_like(slopes), np.zeros_like(slopes), slopes, p[:-1]])
+            end_slope = float(slopes[-1])
+        # prepend the tension branch on [x0 - 1, x0], append the last slope on [x_end, x_end + 1];
+        # PPoly extrapolates both linearly beyond
+        K = self.tension_modulus
+        first = np.array([[0.0], [0.0], [K], [p[0] - K]])
+        last = np.array([[0.0], [0.0], [end_slope], [p[-1]]])
+        self._p = PPoly(np.hstack([first, c, last]), np.r_[x[0] - 1.0, x, x[-1] + 1.0])
+        self._dp = self._p.derivative()
+        self.end_slope = end_slope
 
     def pressure_of_strain(self, E):
         """p(E) in Pa for Hencky strains E = ln(h/h0) = ln(rho0/rho)."""
-        x = -np.asarray(E, dtype=float)
-        inside = (x >= self._x0) & (x <= self._x_end)
-        p = np.where(inside, self._f(np.clip(x, self._x0, self._x_end)), 0.0)
-        p = np.where(x > self._x_end, self._p_end + self._end_slope * (x - self._x_end), p)
-        # Below the first table point (it is normally E = 0, p = 0): no tension, or K.
-        p = np.where(x < self._x0, self._p0 + self.tension_modulus * (x - self._x0), p)
+        p = self._p(-np.asarray(E, dtype=float))
         return p if p.ndim else float(p)
 
     def dpressure_dstrain(self, E):
         """dp/dE in Pa (negative: compressing raises the pressure)."""
-        x = -np.asarray(E, dtype=float)
-        inside = (x >= self._x0) & (x <= self._x_end)
-        d = np.where(inside, self._df(np.clip(x, self._x0, self._x_end)), 0.0)
-        d = np.where(x > self._x_end, self._end_slope, d)
-        d = np.where(x < self._x0, self.tension_modulus, d)
-        d = -d
+        d = -self._dp(-np.asarray(E, dtype=float))
         return d if d.ndim else float(d)
 
     def pressure(self, rho, rho0):
@@ -112,15 +110,14 @@ class CompactionEOS:
     def strain_of_pressure(self, p):
         """Inverse: the Hencky strain E <= 0 at which the EOS gives pressure p >= 0 (Pa)."""
         p = np.asarray(p, dtype=float)
-        xs = np.linspace(self._x0, self._x_end, 2001)
-        ps = np.asarray(self.pressure_of_strain(-xs))
-        x = np.where(p <= self._p_end, np.interp(p, ps, xs),
-                     self._x_end + (p - self._p_end) / self._end_slope)
-        if self.interpolation == "pchip":  # polish the tabulated inverse by Newton
-            for _ in range(3):
-                inside = p <= self._p_end
-                f = np.asarray(self.pressure_of_strain(-x)) - p
-                d = -np.asarray(self.dpressure_dstrain(-x))
-                x = np.where(inside & (d > 0), x - f / np.where(d > 0, d, 1.0), x)
+        if np.any(p < self.table_pressure[0]):
+            raise ValueError("the inverse is defined for pressures >= the first table pressure")
+        x = np.empty_like(p)
+        flat = p.ravel()
+        out = x.ravel()
+        for i, target in enumerate(flat):
+            roots = self._p.solve(target, extrapolate=True)
+            roots = roots[np.isfinite(roots) & (roots >= -self.strain[0] - 1e-15)]
+            out[i] = roots.min()
         E = -x
         return E if E.ndim else float(E)

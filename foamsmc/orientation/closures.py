@@ -37,15 +37,24 @@ import numpy as np
 _I = np.eye(3)
 
 
-def _sym_outer(B, C):
-    """Fully symmetric part S(B (x) C)_ijkl of the outer product of symmetric B, C.
+def _symmetrise(T):
+    """Fully symmetric part of T_ijkl that is already symmetric in ij and in kl.
 
-    For symmetric B, C the 24 index permutations of B_ij C_kl reduce to the
-    6 pairings below, each weighted 1/6.  B, C broadcast: (..., 3, 3).
+    The 24 index permutations then reduce to the 6 pairings below, each
+    weighted 1/6; S is linear, so a sum of outer products is symmetrised once.
     """
-    return (np.einsum("...ij,...kl->...ijkl", B, C) + np.einsum("...ik,...jl->...ijkl", B, C)
-            + np.einsum("...il,...jk->...ijkl", B, C) + np.einsum("...ij,...kl->...ijkl", C, B)
-            + np.einsum("...ik,...jl->...ijkl", C, B) + np.einsum("...il,...jk->...ijkl", C, B)) / 6.0
+    return (T + np.einsum("...ikjl->...ijkl", T) + np.einsum("...iljk->...ijkl", T)
+            + np.einsum("...klij->...ijkl", T) + np.einsum("...jlik->...ijkl", T)
+            + np.einsum("...jkil->...ijkl", T)) / 6.0
+
+
+def _outer(B, C):
+    return np.einsum("...ij,...kl->...ijkl", B, C)
+
+
+def _sym_outer(B, C):
+    """Fully symmetric part S(B (x) C)_ijkl of the outer product of symmetric B, C."""
+    return _symmetrise(_outer(B, C))
 
 
 def _as_tensor(A):
@@ -166,9 +175,33 @@ def ibof(A):
     A = _as_tensor(A)
     A2 = A @ A
     I = np.broadcast_to(_I, A.shape)
-    b = [bi[..., None, None, None, None] for bi in ibof_betas(A)]
-    return (b[0] * _sym_outer(I, I) + b[1] * _sym_outer(I, A) + b[2] * _sym_outer(A, A)
-            + b[3] * _sym_outer(I, A2) + b[4] * _sym_outer(A, A2) + b[5] * _sym_outer(A2, A2))
+    b = [bi[..., None, None] for bi in ibof_betas(A)]
+    # S is linear: group the six products by their first factor, symmetrise once
+    T = (_outer(I, b[0] * I + b[1] * A + b[3] * A2) + _outer(A, b[2] * A + b[4] * A2)
+         + _outer(A2, b[5] * A2))
+    return _symmetrise(T)
+
+
+def _sym_outer_xx(B, C):
+    """Components (xxxx, yyxx, xyxx) of S(B (x) C) for symmetric B, C: the six pairings written out."""
+    Bxx, Byy, Bxy = B[..., 0, 0], B[..., 1, 1], B[..., 0, 1]
+    Cxx, Cyy, Cxy = C[..., 0, 0], C[..., 1, 1], C[..., 0, 1]
+    return np.stack([Bxx * Cxx, (Byy * Cxx + Bxx * Cyy + 4.0 * Bxy * Cxy) / 6.0,
+                     0.5 * (Bxy * Cxx + Bxx * Cxy)], axis=-1)
+
+
+def ibof_xx(A):
+    """(A4_xxxx, A4_yyxx, A4_xyxx) of :func:`ibof`, shape (..., 3), without the full tensor.
+
+    The components the planar Jeffery equations and the 1D stresses need;
+    about ten times cheaper than ``ibof(A)`` on small batches.
+    """
+    A = _as_tensor(A)
+    A2 = A @ A
+    I = np.broadcast_to(_I, A.shape)
+    b = [bi[..., None, None] for bi in ibof_betas(A)]
+    return (_sym_outer_xx(I, b[0] * I + b[1] * A + b[3] * A2) + _sym_outer_xx(A, b[2] * A + b[4] * A2)
+            + _sym_outer_xx(A2, b[5] * A2))
 
 
 #: Registry of closures by (lower-case) name.
