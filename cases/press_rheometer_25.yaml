@@ -30,12 +30,13 @@ press:
     - [0 mm, -1 mm/s]
   max_force: 4400 kN    # nominal mold pressure 4400 kN / (0.8 m x 0.45 m) = 122 bar
   controller: exact     # exact | pi | pi_paper
+  control_period: 10 ms # the press acts once per period (see docs/press.md)
   P_p: 0.5              # gains of the paper's discrete PI (controller: pi_paper)
   P_i: 0.5
 
 numerics:
   oned:
-    cells: 40
+    cells: 80             # converged; the paper used 40 points
     temperature: conduction
 
 output:

@@ -69,6 +69,28 @@ def cmd_material_show(a) -> None:
     print(describe_material(load_material(a.card, a.overrides)))
 
 
+# ---------------------------------------------------------------- oned
+def cmd_oned(a) -> None:
+    import time
+
+    from foamsmc.config.case import load_case
+    from foamsmc.oned import output, run
+    case = load_case(a.case, a.overrides)        # everything validated before anything runs
+    outdir = a.output or Path("results") / case.name / "oned"
+    print(f"1D model of {case.name}: {case.numerics.oned.cells} cells, controller "
+          f"{case.press.controller}")
+    t0 = time.perf_counter()
+    try:
+        result = run(case, progress=not a.quiet)
+    except RuntimeError as exc:
+        raise SystemExit(f"foamsmc: error: {exc}") from None
+    wall = time.perf_counter() - t0
+    output.write(result, outdir, wall)
+    print(output.summary(result, wall))
+    print(f"wrote {outdir}/timeseries.csv, profiles.csv, results.png, force_breakdown.png, "
+          "profiles.png, summary.txt")
+
+
 # ---------------------------------------------------------------- report
 def cmd_report(a) -> None:
     from foamsmc.characterization.overview import characterization_report
@@ -150,6 +172,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("card", nargs="?", default="UPPH-GF-SMC")
     _add_set(p)
     p.set_defaults(func=cmd_material_show)
+
+    # oned
+    p = sub.add_parser("oned", help="run the 1D press-rheometer model of a case",
+                       description="Solve the 1D macroscale model from first contact of the upper "
+                                   "mold to end_after_switch; write timeseries.csv, profiles.csv, "
+                                   "plots and a summary.")
+    p.add_argument("case", type=Path, help="case YAML (see cases/)")
+    p.add_argument("-o", "--output", type=Path, help="output folder (default results/CASE/oned)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    _add_set(p)
+    p.set_defaults(func=cmd_oned)
 
     # report
     p = sub.add_parser("report", help="characterization report of a material card",

@@ -81,6 +81,7 @@ class Press(Strict):
     profile: list[tuple[Q("length", ge=0), Q("velocity")]]
     max_force: Q("force", gt=0)
     controller: Literal["exact", "pi", "pi_paper"] = "exact"
+    control_period: Q("time", gt=0) = 0.01
     P_p: float = 0.5
     P_i: float = 0.5
     pi: ContinuousPI = ContinuousPI()
@@ -105,14 +106,14 @@ class Fibers(Strict):
 class OneD(Strict):
     """Numerics of the 1D model (foamsmc.oned)."""
 
-    cells: int = pydantic.Field(default=40, ge=4)
+    cells: int = pydantic.Field(default=80, ge=4)
     grid: Literal["lagrangian", "stretched"] = "lagrangian"
     temperature: Literal["dirichlet", "conduction"] = "conduction"
     thickness_cells: int = pydantic.Field(default=40, ge=4)
     viscosity_average: Literal["temperature", "viscosity"] = "temperature"
-    dt_max: Q("time", gt=0) = 0.02
+    dt_max: Q("time", gt=0) = 0.05
     dt_min: Q("time", gt=0) = 1e-6
-    change_tolerance: float = pydantic.Field(default=0.01, gt=0)
+    change_tolerance: float = pydantic.Field(default=0.005, gt=0)
     inertia: bool = False
 
 

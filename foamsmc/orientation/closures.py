@@ -150,7 +150,10 @@ def ibof_betas(A):
     conditions (A4_ijkk = A_ij via Cayley-Hamilton), as in the paper.
     """
     II, III = ibof_invariants(A)
-    mono = II[..., None] ** IBOF_EXPONENTS[:, 0] * III[..., None] ** IBOF_EXPONENTS[:, 1]
+    # powers 0..5 by repeated products (much cheaper than 21 float powers per point)
+    P2 = np.cumprod(np.concatenate([np.ones_like(II)[..., None], np.repeat(II[..., None], 5, -1)], -1), -1)
+    P3 = np.cumprod(np.concatenate([np.ones_like(III)[..., None], np.repeat(III[..., None], 5, -1)], -1), -1)
+    mono = P2[..., IBOF_EXPONENTS[:, 0]] * P3[..., IBOF_EXPONENTS[:, 1]]
     b3, b4, b6 = np.moveaxis(mono @ IBOF_COEFFICIENTS, -1, 0)
     b1 = 3.0 / 5.0 * (-1.0 / 7.0
                       + 1.0 / 5.0 * b3 * (1.0 / 7.0 + 4.0 / 7.0 * II + 8.0 / 3.0 * III)

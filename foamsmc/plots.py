@@ -1,0 +1,87 @@
+"""Paper-style figures of molding results; every solver's results come as a *frame*:
+a dict of arrays keyed like timeseries.csv (engineers' units)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from foamsmc import units  # noqa: E402
+
+STYLES = ("-", "--", ":", "-.")
+
+
+def results_figure(runs: list[tuple[str, dict]], case):
+    """Force, sensor pressures and orientation over t_rel, runs side by side (line styles)."""
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.4), layout="constrained")
+    sensors = list(case.geometry.sensors)
+    colors = {n: f"C{i}" for i, n in enumerate(sensors)}
+    for k, (label, fr) in enumerate(runs):
+        ls = STYLES[k % len(STYLES)]
+        t = fr["t_plot"]
+        ax[0].plot(t, fr["F"], ls, color="k", label=label)
+        for n in sensors:
+            if f"p_{n}" in fr:
+                ax[1].plot(t, fr[f"p_{n}"], ls, color=colors[n], label=n if k == 0 else None)
+        ax[2].plot(t, fr["Axx"], ls, color="C0", label=f"A_xx {label}")
+        ax[2].plot(t, fr["Ayy"], ls, color="C1", label=f"A_yy {label}")
+    F_max = units.to(case.press.max_force, "kN")
+    ax[0].axhline(F_max, color="gray", lw=0.8, ls=":")
+    p_nom = units.to(case.press.max_force / (case.geometry.tool_length * case.geometry.tool_width), "bar")
+    ax[1].axhline(p_nom, color="gray", lw=0.8, ls=":")
+    ax[0].set(xlabel="time after switch to force control (s)", ylabel="compression force (kN)",
+              title=f"force (F_max = {F_max:g} kN)")
+    ax[1].set(xlabel="time after switch to force control (s)", ylabel="mold pressure (bar)",
+              title=f"sensor pressures (nominal {p_nom:.0f} bar)")
+    ax[2].set(xlabel="time after switch to force control (s)", ylabel="orientation (charge average)",
+              title="fiber orientation", ylim=(0, 1))
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle(case.description or case.name, fontsize=10)
+    return fig
+
+
+def breakdown_figure(fr: dict, case):
+    """What the force is made of: two exact decompositions of F over t_rel."""
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained", sharey=True)
+    t = fr["t_plot"]
+    for a in ax:
+        a.plot(t, fr["F"], "k-", lw=2, label="total")
+    ax[0].plot(t, fr["F_compaction"], label="compaction p(ρ)")
+    ax[0].plot(t, fr["F_fiber"], label="fiber stress (η₂ term)")
+    ax[0].plot(t, fr["F_matrix"], label="matrix viscous stress")
+    ax[0].set(title="mold pressure = p(ρ) + viscous normal stress", ylabel="force (kN)")
+    ax[1].plot(t, fr["F_friction"], label="borne by mold friction (-σ_xx)")
+    ax[1].plot(t, fr["F"] - fr["F_friction"], label="elongational stress (σ_xx - σ_zz)")
+    ax[1].set(title="mold pressure = friction-borne + elongational")
+    for a in ax:
+        a.set_xlabel("time after switch to force control (s)")
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle(f"{case.name}: force breakdown", fontsize=10)
+    return fig
+
+
+def profiles_figure(profiles, result):
+    """Density, velocity, mold pressure and A_xx along x at selected times."""
+    fig, ax = plt.subplots(2, 2, figsize=(11, 7), layout="constrained", sharex=True)
+    t0 = result.t_switch or 0.0
+    for k, (want, r) in enumerate(profiles):
+        lab = f"t_rel = {r.t - t0:.2f} s"
+        x = units.to(r.x, "mm")
+        ax[0, 0].plot(x, r.rho, label=lab)
+        ax[0, 1].plot(x, units.to(r.v, "mm/s"), label=lab)
+        ax[1, 0].plot(x, units.to(r.mold_pressure, "bar"), label=lab)
+        ax[1, 1].plot(x, r.Axx, label=lab)
+    for a, yl in zip(ax.flat, ("density (kg/m³)", "velocity (mm/s)", "mold pressure (bar)", "A_xx")):
+        a.set_ylabel(yl)
+        a.grid(True, alpha=0.3)
+    for a in ax[1]:
+        a.set_xlabel("x (mm)")
+    ax[0, 0].legend(fontsize=7)
+    fig.suptitle(f"{result.case.name}: profiles along the flow", fontsize=10)
+    return fig

@@ -1,0 +1,175 @@
+"""The 1D press-rheometer model against the exact solutions of physics notes 6, conservation
+and convergence."""
+
+import numpy as np
+import pytest
+
+from foamsmc.config.case import load_case
+from foamsmc.materials import thermal
+from foamsmc.oned import output, run
+from foamsmc.oned.temperature import ChargeTemperature
+from foamsmc.orientation.jeffery import planar_elongation_exact
+
+CASE = "cases/press_rheometer_75.yaml"
+# A stiff EOS (1e4 bar at 1 % compaction): the flow is incompressible to ~1e-6.
+STIFF = ["material.compaction.table=stiff",
+         "material.compaction.tables.stiff.hencky_strain=[0, -0.01]",
+         "material.compaction.tables.stiff.pressure=[0, 10000]"]
+# Constant viscosity: Newtonian (n = 1 gives eta = D1/2) and isothermal (alpha1 = 0).
+NEWTONIAN = ["material.viscosity.n=1", "material.viscosity.alpha1=0"]
+OPEN = ["geometry.tool_length=20 m", "press.max_force=1e12 N"]   # no filling, no switch
+
+
+def case(*overrides):
+    return load_case(CASE, list(overrides))
+
+
+def squeeze(*overrides, until="0.5 s", cells=40):
+    return run(case(*STIFF, *NEWTONIAN, *OPEN, f"output.max_time={until}",
+                    f"numerics.oned.cells={cells}", *overrides), progress=False)
+
+
+def test_newtonian_frictionless_squeeze_force():
+    """Physics notes 6.2 without fibers: F = 4 eta |hdot| X W / h."""
+    r = squeeze("material.viscosity.D1=20 kPa s", "material.friction.lambda=0 Pa s/m",
+                "material.fibers.volume_fraction=1e-9")
+    eta, W = 10e3, 0.45
+    t, F, h, X, hdot = (r.series(k) for k in ("t", "F", "h", "X", "hdot"))
+    exact = 4 * eta * np.abs(hdot) * X * W / h
+    sel = t > 0.02
+    assert np.max(np.abs(F[sel] / exact[sel] - 1)) < 0.01
+    # incompressible plug flow: the front follows X h = X0 h0
+    assert X[-1] * h[-1] == pytest.approx(0.6 * 4.5e-3, rel=1e-4)
+
+
+def test_squeeze_with_fiber_stress_and_orientation():
+    """6.2 with fibers, F = W X |hdot|/h [4 eta + eta2 a(2a+1)/(2(a+1)^2)], and 6.1 for A_xx."""
+    r = squeeze("material.viscosity.D1=20 kPa s", "material.friction.lambda=0 Pa s/m",
+                until="2.25 s")
+    c = r.case
+    eta, W = 10e3, c.geometry.tool_width
+    eta2 = c.material.fibers.eta2_ratio * eta
+    t, F, h, X, hdot = (r.series(k) for k in ("t", "F", "h", "X", "hdot"))
+    a = c.geometry.stack_height / h
+    exact = W * X * np.abs(hdot) / h * (4 * eta + eta2 * a * (2 * a + 1) / (2 * (a + 1) ** 2))
+    sel = t > 0.02
+    assert np.max(np.abs(F[sel] / exact[sel] - 1)) < 0.01
+    Axx_exact, _ = planar_elongation_exact(a)
+    Axx = r.series("A_avg")[:, 0]
+    err = np.max(np.abs(Axx - Axx_exact))
+    print(f"IBOF A_xx error against the exact planar elongation up to a = {a[-1]:.2f}: {err:.2e}")
+    assert a[-1] > 1.9 and err < 2e-3
+
+
+def test_friction_dominated_plug_flow():
+    """Physics notes 6.3: pressure profile and force of friction-dominated plug flow."""
+    r = squeeze("material.viscosity.D1=1 Pa s", "material.fibers.volume_fraction=1e-9",
+                until="0.3 s", cells=80)
+    fr = r.case.material.friction
+    lam, m, v0, W = fr.lambda_, fr.m, fr.v0, r.case.geometry.tool_width
+    last = r.records[-1]
+    h, X, rate = last.h, last.X, abs(last.hdot) / last.h
+    pref = 2 * lam / (h * v0 ** (m - 1)) * rate ** m
+    F_exact = pref * W * X ** (m + 2) / (m + 2)
+    assert last.F == pytest.approx(F_exact, rel=0.01)
+    p_exact = pref * (X ** (m + 1) - last.x ** (m + 1)) / (m + 1)
+    inner = last.x < 0.9 * X
+    assert np.max(np.abs(last.mold_pressure[inner] / p_exact[inner] - 1)) < 0.01
+
+
+def test_compaction_at_full_coverage_follows_the_eos():
+    """Physics notes 6.4: at 100 % coverage the mold pressure is the EOS of ln(h/h0)."""
+    r = run(load_case("cases/compaction_100.yaml", ["numerics.oned.cells=20"]), progress=False)
+    c = r.case
+    h0 = c.geometry.stack_height
+    for rec in r.records[1:]:
+        p_eos = c.material.eos.pressure_of_strain(np.log(rec.h / h0))
+        if p_eos > 5e5:  # where the slow closing's viscous part (~0.01 bar) is negligible
+            assert np.mean(rec.mold_pressure) == pytest.approx(p_eos, rel=0.01)
+            assert rec.F == pytest.approx(p_eos * c.geometry.tool_length * c.geometry.tool_width,
+                                          rel=0.01)
+    assert r.t_switch is not None and r.records[-1].X == pytest.approx(c.geometry.tool_length)
+
+
+@pytest.fixture(scope="module")
+def pr75():
+    return run(case("output.end_after_switch=5 s"), progress=False)
+
+
+def test_press_rheometer_75_switches_fills_and_reaches_nominal_pressure(pr75):
+    r = pr75
+    F_max = r.case.press.max_force
+    assert r.t_switch is not None and r.t_fill is not None and r.t_fill > r.t_switch
+    t, F = r.series("t"), r.series("F")
+    after = t > r.t_switch + 0.05
+    # exact force control: F = F_max at every control instant (within the period's spread)
+    assert np.max(np.abs(F[after] / F_max - 1)) < 0.01
+    # after filling every sensor reads the nominal pressure F_max / (L W) = 122 bar
+    p_nom = F_max / (r.case.geometry.tool_length * r.case.geometry.tool_width)
+    for name, p in output.sensor_pressures(r).items():
+        assert p[-1] == pytest.approx(p_nom, rel=0.01), name
+    # mass: int rho h dx is invariant on the Lagrangian grid
+    assert r.mass_error < 1e-6
+
+
+def test_timeseries_columns(pr75, tmp_path):
+    output.write(pr75, tmp_path)
+    header = (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
+    for col in ["t", "t_rel", "h", "hdot", "F", "X", "mode", "T_avg", "p_P1", "p_P9",
+                "Axx", "Ayy", "Axy", "F_compaction", "F_fiber", "F_friction"]:
+        assert col in header
+    fr = output.frame(pr75)
+    # the two force decompositions add up to the force
+    total = fr["F_compaction"] + fr["F_matrix"] + fr["F_fiber"]
+    assert np.allclose(total, fr["F"], rtol=1e-9, atol=1e-6)
+    # the CSV holds the same numbers
+    import csv
+    rows = list(csv.DictReader((tmp_path / "timeseries.csv").open()))
+    assert float(rows[-1]["F"]) == pytest.approx(fr["F"][-1], abs=1e-4)
+    assert rows[0]["t_rel"] == "" and float(rows[-1]["t_rel"]) > 4.9
+    assert "switch to force control" in output.summary(pr75)
+
+
+def test_convergence_halving_grid_and_time_step():
+    """Halving the grid spacing and the step changes switch, fill time and peak force < 0.5 %."""
+    out = []
+    for cells, tol in ((80, 0.005), (160, 0.0025)):
+        r = run(case("output.end_after_switch=1.2 s", f"numerics.oned.cells={cells}",
+                     f"numerics.oned.change_tolerance={tol}",
+                     f"numerics.oned.dt_max={0.05 * tol / 0.005} s"), progress=False)
+        out.append((r.t_switch, r.t_fill - r.t_switch, r.series("F").max()))
+    for a, b in zip(*out):
+        assert abs(a / b - 1) < 0.005
+
+
+def test_inertia_is_negligible():
+    fills = []
+    for inertia in ("false", "true"):
+        r = run(case("output.end_after_switch=1.2 s", "numerics.oned.cells=40",
+                     f"numerics.oned.inertia={inertia}"), progress=False)
+        fills.append(r.t_fill - r.t_switch)
+    assert fills[1] == pytest.approx(fills[0], rel=0.005)
+
+
+def test_stretched_grid_matches_exact_affine_squeeze():
+    """The paper's stretched coordinate is exact for affine velocity (frictionless squeeze)."""
+    r = squeeze("material.viscosity.D1=20 kPa s", "material.friction.lambda=0 Pa s/m",
+                "material.fibers.volume_fraction=1e-9", "numerics.oned.grid=stretched", cells=20)
+    t, F, h, X, hdot = (r.series(k) for k in ("t", "F", "h", "X", "hdot"))
+    exact = 4 * 10e3 * np.abs(hdot) * X * 0.45 / h
+    assert np.max(np.abs(F[t > 0.02] / exact[t > 0.02] - 1)) < 0.01
+
+
+def test_dirichlet_temperature_is_the_closed_form():
+    c = case("numerics.oned.temperature=dirichlet")
+    T = ChargeTemperature(c)
+    h0, hdot, dt = c.geometry.stack_height, -1e-3, 1e-3
+    h = h0
+    for _ in range(1000):
+        T.advance(dt, h, h + hdot * dt)
+        h += hdot * dt
+    m = c.material
+    F = thermal.fourier_number_closing(1.0, h0, hdot, m.thermal.conductivity, m.density,
+                                       m.thermal.specific_heat)
+    assert T.average == pytest.approx(thermal.dirichlet_average_temperature(
+        F, c.process.initial_temperature, c.process.mold_temperature), abs=1e-9)
