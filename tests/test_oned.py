@@ -37,7 +37,9 @@ def test_newtonian_frictionless_squeeze_force():
     t, F, h, X, hdot = (r.series(k) for k in ("t", "F", "h", "X", "hdot"))
     exact = 4 * eta * np.abs(hdot) * X * W / h
     sel = t > 0.02
-    assert np.max(np.abs(F[sel] / exact[sel] - 1)) < 0.01
+    err = np.max(np.abs(F[sel] / exact[sel] - 1))
+    print(f"6.2 Newtonian squeeze: largest relative force error {err:.2e}")
+    assert err < 0.01
     # incompressible plug flow: the front follows X h = X0 h0
     assert X[-1] * h[-1] == pytest.approx(0.6 * 4.5e-3, rel=1e-4)
 
@@ -53,7 +55,9 @@ def test_squeeze_with_fiber_stress_and_orientation():
     a = c.geometry.stack_height / h
     exact = W * X * np.abs(hdot) / h * (4 * eta + eta2 * a * (2 * a + 1) / (2 * (a + 1) ** 2))
     sel = t > 0.02
-    assert np.max(np.abs(F[sel] / exact[sel] - 1)) < 0.01
+    errF = np.max(np.abs(F[sel] / exact[sel] - 1))
+    print(f"6.2 squeeze with fiber stress: largest relative force error {errF:.2e}")
+    assert errF < 0.01
     Axx_exact, _ = planar_elongation_exact(a)
     Axx = r.series("A_avg")[:, 0]
     err = np.max(np.abs(Axx - Axx_exact))
@@ -71,10 +75,13 @@ def test_friction_dominated_plug_flow():
     h, X, rate = last.h, last.X, abs(last.hdot) / last.h
     pref = 2 * lam / (h * v0 ** (m - 1)) * rate ** m
     F_exact = pref * W * X ** (m + 2) / (m + 2)
-    assert last.F == pytest.approx(F_exact, rel=0.01)
     p_exact = pref * (X ** (m + 1) - last.x ** (m + 1)) / (m + 1)
     inner = last.x < 0.9 * X
-    assert np.max(np.abs(last.mold_pressure[inner] / p_exact[inner] - 1)) < 0.01
+    errp = np.max(np.abs(last.mold_pressure[inner] / p_exact[inner] - 1))
+    print(f"6.3 friction-dominated: force error {last.F / F_exact - 1:.2e}, "
+          f"pressure profile error {errp:.2e}")
+    assert last.F == pytest.approx(F_exact, rel=0.01)
+    assert errp < 0.01
 
 
 def test_compaction_at_full_coverage_follows_the_eos():
@@ -82,12 +89,15 @@ def test_compaction_at_full_coverage_follows_the_eos():
     r = run(load_case("cases/compaction_100.yaml", ["numerics.oned.cells=20"]), progress=False)
     c = r.case
     h0 = c.geometry.stack_height
+    worst = 0.0
     for rec in r.records[1:]:
         p_eos = c.material.eos.pressure_of_strain(np.log(rec.h / h0))
         if p_eos > 5e5:  # where the slow closing's viscous part (~0.01 bar) is negligible
+            worst = max(worst, abs(np.mean(rec.mold_pressure) / p_eos - 1))
             assert np.mean(rec.mold_pressure) == pytest.approx(p_eos, rel=0.01)
             assert rec.F == pytest.approx(p_eos * c.geometry.tool_length * c.geometry.tool_width,
                                           rel=0.01)
+    print(f"6.4 compaction: largest relative deviation from the EOS above 5 bar {worst:.2e}")
     assert r.t_switch is not None and r.records[-1].X == pytest.approx(c.geometry.tool_length)
 
 
@@ -138,7 +148,8 @@ def test_convergence_halving_grid_and_time_step():
                      f"numerics.oned.change_tolerance={tol}",
                      f"numerics.oned.dt_max={0.05 * tol / 0.005} s"), progress=False)
         out.append((r.t_switch, r.t_fill - r.t_switch, r.series("F").max()))
-    for a, b in zip(*out):
+    for name, a, b in zip(("switch", "fill", "peak force"), *out):
+        print(f"convergence: {name} {a:.5g} -> {b:.5g} ({100 * (a / b - 1):+.2f} %)")
         assert abs(a / b - 1) < 0.005
 
 

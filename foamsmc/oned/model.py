@@ -117,6 +117,7 @@ class Model:
         self.stretched = num.grid == "stretched"
         self.inertia = num.inertia
         self.N = num.cells
+        self._jac_cache = None
 
     # ------------------------------------------------------------------ set-up
     def initial_state(self) -> State:
@@ -217,28 +218,42 @@ class Model:
             g = (hdot - hold) / V_SCALE if hold is not None else self.press.constraint(s.h, hdot, F, dt)
             return R, g, cells, F, f
 
-        step_size, jac, last = np.inf, None, np.inf
+        # chord Newton: the Jacobian of the previous step of the same kind is reused and
+        # refreshed only when the iteration stalls (it changes little from step to step)
+        kind = (front is None, hold is None, self.press.mode)
+        cache = self._jac_cache if self._jac_cache and self._jac_cache[0] == kind else None
+        linear = None                  # (J, c, y2, denom) of the current Jacobian
+        step_size, last, fresh = np.inf, np.inf, False
         for it in range(maxiter):
             R, g, cells, F, f = evaluate(v, hdot)
             if not (np.all(np.isfinite(R)) and np.isfinite(g)) or np.any(f.dx <= 0):
+                self._jac_cache = None
                 return None
             norm = max(np.max(np.abs(R)), abs(g))
             if norm < tol and step_size < 1e-9:
                 break
-            if jac is None or norm > 0.25 * last:   # chord Newton: refresh J when it stalls
+            if cache is None or (norm > 0.25 * last and not fresh):
                 J, dF = self._jacobian(evaluate, v, hdot, R, cells)
                 eh = 1e-7 * max(abs(hdot), V_SCALE)
                 Rh, gh, _, _, _ = evaluate(v, hdot + eh)
-                b, d = (Rh - R) / eh, (gh - g) / eh
+                cache = self._jac_cache = (kind, J, dF, (Rh - R) / eh, (gh - g) / eh)
+                fresh, linear = True, None
+            else:
+                fresh = fresh and norm <= 0.25 * last   # a stall forces a refresh next time
+            if linear is None:
+                _, J, dF, bh, dh_ = cache
                 c = (0.0 if hold is not None else self._dg_dF(s, hdot, F, dt)) * dF
                 try:  # bordered system [J b; c d] [dv; dh] = [R; g] by the Schur complement
-                    y2 = self._solve(J, b)
+                    y2 = self._solve(J, bh)
                 except (np.linalg.LinAlgError, ValueError):
+                    self._jac_cache = None
                     return None
-                denom = d - c @ y2
+                denom = dh_ - c @ y2
                 if denom == 0 or not np.isfinite(denom):
+                    self._jac_cache = None
                     return None
-                jac = True
+                linear = (J, c, y2, denom)
+            J, c, y2, denom = linear
             last = norm
             y1 = self._solve(J, R)
             dh = (g - c @ y1) / denom
@@ -255,6 +270,7 @@ class Model:
             hdot -= alpha * dh
             step_size = alpha * max(np.max(np.abs(dv)), abs(dh)) / V_SCALE
         else:
+            self._jac_cache = None
             return None
         new = s.copy()
         new.t, new.h, new.hdot, new.v, new.rho = s.t + dt, s.h + hdot * dt, hdot, v, f.rho
