@@ -159,7 +159,8 @@ class Model:
         eta = eta0 / (1.0 + (gdot / self.visc.shear_rate_0) ** (1.0 - self.visc.n))
         eta2 = self.eta2_ratio * eta
         Axx, Axxxx = s.A[:, 0], A4[:, 0]
-        p = self.eos.pressure(rho, self.rho0)
+        with np.errstate(invalid="ignore"):  # a Newton trial may invert a cell: rejected by the caller
+            p = self.eos.pressure(rho, self.rho0)
         # planar components of the viscosity tensor (physics notes 1.4)
         V_xxxx = 4.0 / 3.0 * eta + eta2 * (Axxxx - Axx / 3.0)
         V_xxzz = -2.0 / 3.0 * eta
@@ -223,12 +224,15 @@ class Model:
         kind = (front is None, hold is None, self.press.mode)
         cache = self._jac_cache if self._jac_cache and self._jac_cache[0] == kind else None
         linear = None                  # (J, c, y2, denom) of the current Jacobian
+        def sane(R, g, f):
+            return np.all(np.isfinite(R)) and np.isfinite(g) and np.all(f.dx > 0)
+
         step_size, last, fresh = np.inf, np.inf, False
+        R, g, cells, F, f = evaluate(v, hdot)
+        if not sane(R, g, f):
+            self._jac_cache = None
+            return None
         for it in range(maxiter):
-            R, g, cells, F, f = evaluate(v, hdot)
-            if not (np.all(np.isfinite(R)) and np.isfinite(g)) or np.any(f.dx <= 0):
-                self._jac_cache = None
-                return None
             norm = max(np.max(np.abs(R)), abs(g))
             if norm < tol and step_size < 1e-9:
                 break
@@ -258,7 +262,8 @@ class Model:
             y1 = self._solve(J, R)
             dh = (g - c @ y1) / denom
             dv = y1 - y2 * dh
-            # damp updates that would invert a cell, or jump far from the previous branch of hdot
+            # damp updates that would invert a cell or jump far from the previous branch of
+            # hdot; then backtrack while the residual grows (power-law stresses are stiff)
             alpha = 1.0
             for _ in range(40):
                 vt = v[1:] - alpha * dv
@@ -266,8 +271,20 @@ class Model:
                         and abs(alpha * dh) <= 0.5 * abs(hdot) + V_SCALE):
                     break
                 alpha *= 0.5
-            v[1:] -= alpha * dv
-            hdot -= alpha * dh
+            for _ in range(12):
+                vt = v.copy()
+                vt[1:] -= alpha * dv
+                trial = evaluate(vt, hdot - alpha * dh)
+                if sane(trial[0], trial[1], trial[4]) and \
+                        max(np.max(np.abs(trial[0])), abs(trial[1])) < norm * (1 - 1e-4 * alpha):
+                    break
+                alpha *= 0.5
+            else:
+                if not sane(trial[0], trial[1], trial[4]):
+                    self._jac_cache = None
+                    return None
+            v, hdot = vt, hdot - alpha * dh
+            R, g, cells, F, f = trial
             step_size = alpha * max(np.max(np.abs(dv)), abs(dh)) / V_SCALE
         else:
             self._jac_cache = None
