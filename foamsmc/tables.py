@@ -63,3 +63,33 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
         raise InputError("the table has a header but no data rows", file=str(path))
     data = np.array(rows, dtype=float)
     return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def read_sensor_table(path: str | Path, fixed: list[str], pattern: str, example: str
+                      ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
+    """A table of time histories, one column per sensor whose position is in its name.
+
+    fixed:   the other columns, all required; the first is the time and must increase
+    pattern: regular expression of a sensor column with a group ``pos`` (the position in mm)
+    example: a sensor column name for the error message, e.g. ``p_32mm_bar``
+    Returns (the fixed columns, sensor positions in m sorted, values of shape (n_t, n_sensors)).
+    """
+    import re
+    rx = re.compile(pattern)
+    data = read_csv(path, required=fixed, prefix_columns=[example.split("_")[0] + "_"])
+    pos, cols = [], []
+    for name, values in data.items():
+        if name in fixed:
+            continue
+        m = rx.match(name)
+        if not m:
+            raise InputError(f"column in the header is neither {' nor '.join(map(repr, fixed))} "
+                             f"nor a sensor column such as '{example}' (position in mm)",
+                             file=str(path), key=name)
+        pos.append(float(m["pos"]) * 1e-3)
+        cols.append(values)
+    t = data[fixed[0]]
+    if np.any(np.diff(t) <= 0):
+        raise InputError(f"column '{fixed[0]}' must increase strictly", file=str(path), key=fixed[0])
+    order = np.argsort(pos)
+    return {k: data[k] for k in fixed}, np.array(pos)[order], np.array(cols).T[:, order]

@@ -100,3 +100,12 @@ def to(value, unit: str):
     if q.units in (ureg.degC, ureg.degF):  # absolute temperature: offset, not factor
         return ureg.Quantity(value, "K").to(u).magnitude
     return value / base.magnitude
+
+
+def si(value, unit: str):
+    """Convert a value (or array) given in ``unit`` to SI, the inverse of :func:`to`."""
+    u = unit.replace(" ", "*")
+    q = ureg.Quantity(1.0, u)
+    if q.units in (ureg.degC, ureg.degF):
+        return ureg.Quantity(value, u).to("K").magnitude
+    return value * q.to_base_units().magnitude

@@ -184,3 +184,30 @@ def test_dirichlet_temperature_is_the_closed_form():
                                        m.thermal.specific_heat)
     assert T.average == pytest.approx(thermal.dirichlet_average_temperature(
         F, c.process.initial_temperature, c.process.mold_temperature), abs=1e-9)
+
+
+def test_model_fields_match_the_material_functions():
+    """The 1D model's inlined shear rate and planar stresses equal the general 3D functions."""
+    from foamsmc.materials.viscosity import equivalent_shear_rate
+    from foamsmc.oned.model import Model
+    from foamsmc.orientation.closures import ibof
+    from foamsmc.orientation.stress import stress
+    from foamsmc.press import Controller
+    c = case("numerics.oned.cells=8")
+    m = Model(c, Controller.from_case(c.press), ChargeTemperature(c))
+    s = m.initial_state()
+    s.A[:] = [0.7, 0.3, 0.0]
+    v = np.linspace(0, 0.05, 9)
+    dt, eta0 = 1e-3, 5e4
+    f = m.fields(s, v, -1e-3, dt, eta0, m.masses(s), m.closure(s.A))
+    D = np.zeros((8, 3, 3))
+    D[:, 0, 0], D[:, 2, 2] = f.Dxx, f.Dzz
+    gdot = equivalent_shear_rate(D)
+    assert f.eta == pytest.approx(eta0 / (1 + (gdot / 0.1) ** (1 - c.material.viscosity.n)))
+    A = np.zeros((8, 3, 3))
+    A[:, 0, 0], A[:, 1, 1] = 0.7, 0.3
+    inplane = np.arange(3) < 2      # the 1D model keeps the in-plane moments only
+    A4 = ibof(A) * np.einsum("i,j,k,l->ijkl", inplane, inplane, inplane, inplane)
+    sig = stress(f.p, f.eta, f.eta2, A, A4, D)
+    assert f.sigma_xx == pytest.approx(sig[:, 0, 0], rel=1e-9)
+    assert f.mold_pressure == pytest.approx(-sig[:, 2, 2], rel=1e-9)

@@ -48,7 +48,7 @@ RHEOMETER_SENSORS = {"P1": 0.032, "P2": 0.146, "P3": 0.248, "P5": 0.450, "P6": 0
 #: Options of :func:`run` and :func:`pairs`: SI default and dimension for units.parse.
 OPTIONS = {"dp_min": (5e5, "pressure"), "p_covered": (1e5, "pressure"), "v0": (1e-3, "velocity")}
 
-_SENSOR = re.compile(r"^p_(?P<x>\d+(?:\.\d*)?|\.\d+)mm_bar$")
+_SENSOR = re.compile(r"^p_(?P<pos>\d+(?:\.\d*)?|\.\d+)mm_bar$")
 
 
 def sensor_column(x):
@@ -65,26 +65,11 @@ def sensor_label(x):
 
 def read(path):
     """Read a sensor CSV: (times s, gap m, sensor positions x m (sorted), p Pa of shape (n_t, n_x))."""
-    data = tables.read_csv(path, required=["time_s", "gap_mm"], prefix_columns=["p_"])
-    x, p = [], []
-    for name, values in data.items():
-        if name in ("time_s", "gap_mm"):
-            continue
-        m = _SENSOR.match(name)
-        if not m:
-            raise InputError("column in the header is neither 'time_s', 'gap_mm' nor a "
-                             "pressure sensor 'p_<position in mm>mm_bar' such as 'p_32mm_bar'",
-                             file=str(path), key=name)
-        x.append(float(m["x"]) * 1e-3)
-        p.append(values * units.parse("1 bar", "pressure"))
-    times = data["time_s"]
-    if np.any(np.diff(times) <= 0):
-        raise InputError("column 'time_s' must increase strictly", file=str(path), key="time_s")
-    gap = data["gap_mm"] * units.parse("1 mm", "length")
+    fixed, x, p = tables.read_sensor_table(path, ["time_s", "gap_mm"], _SENSOR.pattern, "p_32mm_bar")
+    gap = units.si(fixed["gap_mm"], "mm")
     if np.any(gap <= 0):
         raise InputError("column 'gap_mm' must be > 0", file=str(path), key="gap_mm")
-    order = np.argsort(x)
-    return times, gap, np.array(x)[order], np.array(p).T[:, order]
+    return fixed["time_s"], gap, x, units.si(p, "bar")
 
 
 def write_csv(path, times, gap, x, p, comment=""):

@@ -44,17 +44,8 @@ OPTIONS = {"rho": "density", "cp": "specific heat", "TM": "temperature",
 #: Sensor heights of the paper's stack: T1..T10 at (i - 1) * 1.1 mm; T9, T10 see no change.
 PAPER_SENSORS = np.arange(10) * 1.1e-3
 
-_SENSOR = re.compile(r"^T_(?P<z>\d+(?:\.\d*)?|\.\d+)mm_C$")
+_SENSOR = re.compile(r"^T_(?P<pos>\d+(?:\.\d*)?|\.\d+)mm_C$")
 
-
-def _celsius(T):
-    """K -> degC (through pint, which knows the offset)."""
-    return units.ureg.Quantity(np.asarray(T, dtype=float), "K").to("degC").magnitude
-
-
-def _kelvin(T):
-    """degC -> K."""
-    return units.ureg.Quantity(np.asarray(T, dtype=float), "degC").to("K").magnitude
 
 
 def sensor_column(z):
@@ -64,30 +55,15 @@ def sensor_column(z):
 
 def read(path):
     """Read a thermocouple CSV: (times in s, sensor heights z in m, T in K of shape (n_t, n_z))."""
-    data = tables.read_csv(path, required=["time_s"], prefix_columns=["T_"])
-    z, T = [], []
-    for name, values in data.items():
-        if name == "time_s":
-            continue
-        m = _SENSOR.match(name)
-        if not m:
-            raise InputError("column in the header is neither 'time_s' nor a thermocouple "
-                             "'T_<height above the mold in mm>mm_C' such as 'T_1.1mm_C'",
-                             file=str(path), key=name)
-        z.append(float(m["z"]) * 1e-3)
-        T.append(_kelvin(values))
-    times = data["time_s"]
-    if np.any(np.diff(times) <= 0):
-        raise InputError("column 'time_s' must increase strictly", file=str(path), key="time_s")
-    order = np.argsort(z)
-    return times, np.array(z)[order], np.array(T).T[:, order]
+    fixed, z, T = tables.read_sensor_table(path, ["time_s"], _SENSOR.pattern, "T_1.1mm_C")
+    return fixed["time_s"], z, units.si(T, "degC")
 
 
 def write_csv(path, times, z, T, comment=""):
     """Write histories T (K, shape (n_t, n_z)) at heights z (m) in the format :func:`read` reads."""
     header = ",".join(["time_s"] + [sensor_column(zi) for zi in z])
     lines = [f"# {c}" for c in comment.splitlines()] + [header]
-    lines += [",".join(f"{v:.6g}" for v in row) for row in np.column_stack([times, _celsius(T)])]
+    lines += [",".join(f"{v:.6g}" for v in row) for row in np.column_stack([times, units.to(T, "degC")])]
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -169,7 +145,7 @@ def _report(par, times, z):
               f"Biot number k H / kappa = {par['biot']:.1f}",
               f"known: rho = {units.format(par['rho'], 'kg/m^3')}, "
               f"c_p = {units.format(par['cp'], 'J/(kg K)')}, "
-              f"T_M = {_celsius(par['TM']):g} degC, T_0 = {_celsius(par['T0']):g} degC, "
+              f"T_M = {units.to(par['TM'], 'degC'):g} degC, T_0 = {units.to(par['T0'], 'degC'):g} degC, "
               f"H = {units.format(par['H'], 'mm')}"]
     return "\n".join(lines)
 
@@ -180,8 +156,8 @@ def _figure(times, z, T, T_fit):
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(z)))
     for j, c in enumerate(colors):
         label = f"z = {units.to(z[j], 'mm'):g} mm"
-        ax.plot(times, _celsius(T[:, j]), color=c, alpha=0.45, lw=1.5, label=label)
-        ax.plot(times, _celsius(T_fit[:, j]), color=c, ls="--", lw=1.2)
+        ax.plot(times, units.to(T[:, j], "degC"), color=c, alpha=0.45, lw=1.5, label=label)
+        ax.plot(times, units.to(T_fit[:, j], "degC"), color=c, ls="--", lw=1.2)
     ax.plot([], [], "k--", lw=1.2, label="fit")
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("temperature T (°C)")

@@ -22,14 +22,19 @@ def zero_shear_viscosity(T, D1, T_star, alpha1, alpha2):
     return D1 * np.exp(-alpha1 * dT / (alpha2 + dT))
 
 
+def shear_thinning(shear_rate, shear_rate_0, n):
+    """Cross factor 1 / (1 + (gamma_dot/gamma_dot_0)^(1-n)) of the viscosity (-)."""
+    g = np.abs(np.asarray(shear_rate, dtype=float))
+    return 1.0 / (1.0 + (g / shear_rate_0) ** (1.0 - n))
+
+
 def cross_wlf(shear_rate, T, D1, shear_rate_0, n, T_star, alpha1, alpha2):
     """Cross-WLF-like viscosity eta(gamma_dot, T) = eta0(T) / (1 + (gamma_dot/gamma_dot_0)^(1-n)).
 
     Meyer et al. 2022, eq. (cross_wlf); the transition rate gamma_dot_0 limits
     the viscosity at small shear rates (there is no true plateau).  Pa s.
     """
-    g = np.abs(np.asarray(shear_rate, dtype=float))
-    return zero_shear_viscosity(T, D1, T_star, alpha1, alpha2) / (1.0 + (g / shear_rate_0) ** (1.0 - n))
+    return zero_shear_viscosity(T, D1, T_star, alpha1, alpha2) * shear_thinning(shear_rate, shear_rate_0, n)
 
 
 def deviator(D):

@@ -33,6 +33,7 @@ import numpy as np
 from scipy.linalg import solve_banded
 
 from foamsmc.materials import friction
+from foamsmc.materials.viscosity import shear_thinning
 from foamsmc.orientation.closures import get as get_closure, ibof_xx
 
 #: Pressure scale of the residuals (Pa) and velocity scale of the unknowns (m/s).
@@ -153,10 +154,10 @@ class Model:
             with np.errstate(invalid="ignore", divide="ignore"):
                 Dxx = np.log(dx / dx_old) / dt
             rho = mass / (h * dx)
-        # equivalent shear rate sqrt(2 D':D') of D = diag(Dxx, 0, Dzz)
+        # equivalent shear rate sqrt(2 D':D') of D = diag(Dxx, 0, Dzz), written out for speed
         tr = (Dxx + Dzz) / 3.0
         gdot = np.sqrt(2.0 * ((Dxx - tr) ** 2 + tr ** 2 + (Dzz - tr) ** 2))
-        eta = eta0 / (1.0 + (gdot / self.visc.shear_rate_0) ** (1.0 - self.visc.n))
+        eta = eta0 * shear_thinning(gdot, self.visc.shear_rate_0, self.visc.n)
         eta2 = self.eta2_ratio * eta
         Axx, Axxxx = s.A[:, 0], A4[:, 0]
         with np.errstate(invalid="ignore"):  # a Newton trial may invert a cell: rejected by the caller

@@ -21,6 +21,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from foamsmc.materials.viscosity import deviator
+
 _I = np.eye(3)
 #: Symmetric fourth-order identity P_ijkl = (d_ik d_jl + d_il d_jk)/2.
 P_SYM = 0.5 * (np.einsum("ik,jl->ijkl", _I, _I) + np.einsum("il,jk->ijkl", _I, _I))
@@ -44,8 +46,7 @@ def fiber_stress(A, A4, D, eta2):
 def stress(p, eta, eta2, A, A4, D):
     """Total stress sigma = -p I + 2 eta D' + eta2 (A4:D - (1/3)(A:D) I) (physics notes 1.4)."""
     D = np.asarray(D, dtype=float)
-    Dd = D - np.trace(D, axis1=-2, axis2=-1)[..., None, None] / 3.0 * _I
-    return -_s(p, 2) * _I + 2.0 * _s(eta, 2) * Dd + fiber_stress(A, A4, D, eta2)
+    return -_s(p, 2) * _I + 2.0 * _s(eta, 2) * deviator(D) + fiber_stress(A, A4, D, eta2)
 
 
 def viscosity_tensor(eta, eta2, A, A4):
