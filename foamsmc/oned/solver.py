@@ -302,7 +302,7 @@ def _progress(enabled: bool, total: float):
     if not enabled:
         return None
     from tqdm import tqdm
-    return tqdm(total=total, unit="s", desc="velocity control", bar_format=
+    return tqdm(total=total, unit="s", desc="velocity control", disable=None, bar_format=
                 "{desc} {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s after the switch [{elapsed}<{remaining}]")
 
 
