@@ -14,10 +14,14 @@ from foamsmc import units  # noqa: E402
 STYLES = ("-", "--", ":", "-.")
 
 
-def results_figure(runs: list[tuple[str, dict]], case):
-    """Force, sensor pressures and orientation over t_rel, runs side by side (line styles)."""
+def results_figure(runs: list[tuple[str, dict]], case=None):
+    """Force, sensor pressures and orientation over t_rel, runs side by side (line styles).
+
+    ``case`` (optional) adds F_max, the nominal pressure and the title.
+    """
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.4), layout="constrained")
-    sensors = list(case.geometry.sensors)
+    sensors = list(case.geometry.sensors) if case is not None else sorted(
+        {k[2:] for _, fr in runs for k in fr if k.startswith("p_")})
     colors = {n: f"C{i}" for i, n in enumerate(sensors)}
     for k, (label, fr) in enumerate(runs):
         ls = STYLES[k % len(STYLES)]
@@ -28,20 +32,24 @@ def results_figure(runs: list[tuple[str, dict]], case):
                 ax[1].plot(t, fr[f"p_{n}"], ls, color=colors[n], label=n if k == 0 else None)
         ax[2].plot(t, fr["Axx"], ls, color="C0", label=f"A_xx {label}")
         ax[2].plot(t, fr["Ayy"], ls, color="C1", label=f"A_yy {label}")
-    F_max = units.to(case.press.max_force, "kN")
-    ax[0].axhline(F_max, color="gray", lw=0.8, ls=":")
-    p_nom = units.to(case.press.max_force / (case.geometry.tool_length * case.geometry.tool_width), "bar")
-    ax[1].axhline(p_nom, color="gray", lw=0.8, ls=":")
     ax[0].set(xlabel="time after switch to force control (s)", ylabel="compression force (kN)",
-              title=f"force (F_max = {F_max:g} kN)")
+              title="force")
     ax[1].set(xlabel="time after switch to force control (s)", ylabel="mold pressure (bar)",
-              title=f"sensor pressures (nominal {p_nom:.0f} bar)")
+              title="sensor pressures")
+    if case is not None:
+        F_max = units.to(case.press.max_force, "kN")
+        ax[0].axhline(F_max, color="gray", lw=0.8, ls=":")
+        p_nom = units.to(case.press.max_force / (case.geometry.tool_length * case.geometry.tool_width), "bar")
+        ax[1].axhline(p_nom, color="gray", lw=0.8, ls=":")
+        ax[0].set_title(f"force (F_max = {F_max:g} kN)")
+        ax[1].set_title(f"sensor pressures (nominal {p_nom:.0f} bar)")
     ax[2].set(xlabel="time after switch to force control (s)", ylabel="orientation (charge average)",
               title="fiber orientation", ylim=(0, 1))
     for a in ax:
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7)
-    fig.suptitle(case.description or case.name, fontsize=10)
+    if case is not None:
+        fig.suptitle(case.description or case.name, fontsize=10)
     return fig
 
 

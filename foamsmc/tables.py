@@ -16,12 +16,15 @@ from foamsmc.errors import InputError
 
 
 def read_csv(path: str | Path, required: list[str] | None = None, *,
-             prefix_columns: list[str] | None = None) -> dict[str, np.ndarray]:
+             prefix_columns: list[str] | None = None, text_columns: tuple[str, ...] = (),
+             empty_as_nan: bool = False) -> dict[str, np.ndarray]:
     """Read a numeric CSV table into ``{column: float array}``.
 
     required:        columns that must be present (InputError naming the file otherwise)
     prefix_columns:  prefixes of which at least one column must exist (e.g. ``["p_"]``)
-    Every cell must be a number; an empty cell is an error too.
+    text_columns:    columns kept as strings (e.g. ``("mode",)``)
+    empty_as_nan:    read empty cells as NaN instead of rejecting them
+    Every other cell must be a number.
     """
     path = Path(path)
     if not path.is_file():
@@ -43,6 +46,9 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
                                  f"found {len(cells)}", file=str(path), line=lineno)
             values = []
             for name, cell in zip(header, cells):
+                if name in text_columns or (empty_as_nan and cell == ""):
+                    values.append(cell if name in text_columns else np.nan)
+                    continue
                 try:
                     values.append(float(cell))
                 except ValueError:
@@ -61,8 +67,9 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
                              f"(line {header_line}) has {header}", file=str(path))
     if not rows:
         raise InputError("the table has a header but no data rows", file=str(path))
-    data = np.array(rows, dtype=float)
-    return {name: data[:, i] for i, name in enumerate(header)}
+    data = np.array(rows, dtype=object)
+    return {name: data[:, i].astype(str if name in text_columns else float)
+            for i, name in enumerate(header)}
 
 
 def read_sensor_table(path: str | Path, fixed: list[str], pattern: str, example: str

@@ -1,0 +1,97 @@
+"""`foamsmc compare`: any set of runs (1D, smcFoam, later bundles) side by side.
+
+A run is a timeseries.csv, or a folder holding one (DIR/timeseries.csv or
+DIR/results/timeseries.csv).  All share the 1D model's column names and units (t s, t_rel s,
+F kN, X mm, p_<sensor> bar, Axx ...); columns a run lacks are left out of its curves.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from foamsmc.errors import InputError
+from foamsmc.tables import read_csv
+
+
+def find_timeseries(path: str | Path) -> Path:
+    """The timeseries.csv of a run given as the file or its folder."""
+    p = Path(path)
+    for cand in (p, p / "timeseries.csv", p / "results" / "timeseries.csv"):
+        if cand.is_file():
+            return cand
+    raise InputError("no timeseries.csv here (expected the file, DIR/timeseries.csv or "
+                     "DIR/results/timeseries.csv)", file=str(path))
+
+
+def load_frame(path: str | Path) -> dict[str, np.ndarray]:
+    """A run's timeseries as a frame (see foamsmc.oned.output.frame), ``t_plot`` added."""
+    f = find_timeseries(path)
+    fr = read_csv(f, ["t", "F"], text_columns=("mode",), empty_as_nan=True)
+    t = fr["t"]
+    rel = fr.get("t_rel")
+    if rel is not None and np.any(np.isfinite(rel)):
+        i = int(np.argmax(np.isfinite(rel)))
+        fr["t_plot"] = t - (t[i] - rel[i])
+    else:
+        fr["t_plot"] = t
+    for k in ("Axx", "Ayy"):
+        fr.setdefault(k, np.full_like(t, np.nan))
+    return fr
+
+
+def metrics(fr: dict[str, np.ndarray]) -> dict[str, float]:
+    """Switch time, fill time, peak force and final values of one run (engineers' units)."""
+    t, rel = fr["t"], fr.get("t_rel", np.full_like(fr["t"], np.nan))
+    out = {"switch (s after contact)": float(t[np.argmax(np.isfinite(rel))]) if np.any(np.isfinite(rel)) else np.nan,
+           "peak force (kN)": float(np.nanmax(fr["F"])), "final force (kN)": float(fr["F"][-1])}
+    if "X" in fr and np.any(np.isfinite(fr["X"])):
+        X = fr["X"]
+        full = np.flatnonzero(X >= np.nanmax(X) - 1e-3)
+        filled = full.size and full[0] < len(X) - 1 and np.allclose(X[full[0]:], X[-1], atol=1e-3)
+        out["fill (s after switch)"] = float(fr["t_plot"][full[0]]) if filled else np.nan
+    if np.any(np.isfinite(fr["Axx"])):
+        out["final Axx"] = float(fr["Axx"][-1])
+    return out
+
+
+def differences(ref: dict, other: dict) -> dict[str, float]:
+    """RMS differences of ``other`` against ``ref`` over their common time after the switch."""
+    lo = max(np.nanmin(ref["t_plot"]), np.nanmin(other["t_plot"]), 0.0)
+    hi = min(np.nanmax(ref["t_plot"]), np.nanmax(other["t_plot"]))
+    if hi <= lo:
+        return {}
+    tt = np.linspace(lo, hi, 400)
+    out = {}
+    for k in ["F"] + sorted(c for c in ref if c.startswith("p_") and c in other) + ["Axx"]:
+        a = np.interp(tt, ref["t_plot"], ref[k])
+        b = np.interp(tt, other["t_plot"], other[k])
+        if np.all(np.isfinite(a)) and np.all(np.isfinite(b)):
+            out[f"RMS d{k}"] = float(np.sqrt(np.mean((b - a) ** 2)))
+    return out
+
+
+def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str | Path = "results/compare",
+            case=None) -> str:
+    """Figure (compare.png) and table (compare.csv, and the text returned) of runs side by side."""
+    frames = [load_frame(r) for r in runs]
+    labels = labels or [Path(r).as_posix() for r in runs]
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    from foamsmc import plots
+    plots.results_figure(list(zip(labels, frames)), case).savefig(outdir / "compare.png", dpi=130)
+    rows = []
+    for lab, fr in zip(labels, frames):
+        rows.append({"run": lab, **metrics(fr), **(differences(frames[0], fr) if fr is not frames[0] else {})})
+    keys = ["run"] + sorted({k for r in rows for k in r if k != "run"}, key=lambda k: (k.startswith("RMS"), k))
+    lines = [",".join(keys)] + [",".join(r["run"] if k == "run" else
+                                         ("" if k not in r or np.isnan(r[k]) else f"{r[k]:.5g}") for k in keys)
+                                for r in rows]
+    (outdir / "compare.csv").write_text("\n".join(lines) + "\n")
+    width = max(len(k) for k in keys)
+    text = [f"{'':{width}}  " + "  ".join(f"{lab[-18:]:>18}" for lab in labels)]
+    for k in keys[1:]:
+        text.append(f"{k:{width}}  " + "  ".join(
+            f"{r[k]:>18.5g}" if k in r and not np.isnan(r[k]) else f"{'':>18}" for r in rows))
+    return "\n".join(text)

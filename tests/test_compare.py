@@ -1,0 +1,57 @@
+"""`foamsmc compare`: metrics and differences of runs read back from their CSV files."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from foamsmc.compare import compare, load_frame, metrics
+from foamsmc.config.case import load_case
+from foamsmc.errors import InputError
+from foamsmc.oned import output, run
+
+
+@pytest.fixture(scope="module")
+def oned_run(tmp_path_factory):
+    r = run(load_case("cases/press_rheometer_75.yaml", ["numerics.oned.cells=40",
+                                                         "output.end_after_switch=2 s"]), progress=False)
+    d = tmp_path_factory.mktemp("oned")
+    output.write(r, d)
+    return r, d
+
+
+def test_frame_round_trip_and_metrics(oned_run):
+    r, d = oned_run
+    fr = load_frame(d)
+    assert fr["F"] == pytest.approx(r.series("F") / 1e3, abs=1e-4)
+    m = metrics(fr)
+    assert m["switch (s after contact)"] == pytest.approx(r.t_switch, abs=1e-6)
+    assert m["peak force (kN)"] == pytest.approx(r.series("F").max() / 1e3, abs=1e-3)
+    # fill read from the front position: the first record at the tool end
+    assert m["fill (s after switch)"] == pytest.approx(r.t_fill - r.t_switch, abs=0.02)
+
+
+def test_differences_against_a_shifted_copy(oned_run, tmp_path):
+    _, d = oned_run
+    rows = list(csv.DictReader((d / "timeseries.csv").open()))
+    with (tmp_path / "timeseries.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=rows[0].keys())
+        w.writeheader()
+        for row in rows:
+            row["F"] = f"{float(row['F']) + 10.0:.4f}"
+            row["p_P1"] = f"{float(row['p_P1']) + 2.0:.5f}"
+            w.writerow(row)
+    text = compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
+    table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
+    assert float(table[1]["RMS dF"]) == pytest.approx(10.0, abs=1e-3)
+    assert float(table[1]["RMS dp_P1"]) == pytest.approx(2.0, abs=1e-3)
+    assert float(table[1]["RMS dp_P2"]) == pytest.approx(0.0, abs=1e-6)
+    assert "RMS dF" in text and (tmp_path / "cmp" / "compare.png").stat().st_size > 1000
+
+
+def test_missing_or_bad_timeseries(tmp_path):
+    with pytest.raises(InputError, match="no timeseries.csv"):
+        load_frame(tmp_path)
+    (tmp_path / "timeseries.csv").write_text("t,F\n0,1\n1,x\n")
+    with pytest.raises(InputError, match=r"timeseries.csv:3.*'F'"):
+        load_frame(tmp_path)
