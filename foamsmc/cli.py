@@ -91,6 +91,17 @@ def cmd_oned(a) -> None:
           "profiles.png, summary.txt")
 
 
+# ---------------------------------------------------------------- compare
+def cmd_compare(a) -> None:
+    from foamsmc.compare import compare
+    case = None
+    if a.case:
+        from foamsmc.config.case import load_case
+        case = load_case(a.case, a.overrides)
+    print(compare(a.runs, a.label or None, a.output, case))
+    print(f"\nwrote {a.output}/compare.png and compare.csv")
+
+
 # ---------------------------------------------------------------- report
 def cmd_report(a) -> None:
     from foamsmc.characterization.overview import characterization_report
@@ -183,6 +194,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     _add_set(p)
     p.set_defaults(func=cmd_oned)
+
+    # compare
+    p = sub.add_parser("compare", help="runs side by side: paper-style figure and differences",
+                       description="Force, sensor pressures and orientation of several runs "
+                                   "(timeseries.csv files or their folders) in one figure, and a "
+                                   "table of switch/fill times, peak forces and RMS differences "
+                                   "against the first run.")
+    p.add_argument("runs", nargs="+", type=Path)
+    p.add_argument("--label", action="append", help="a label per run, in order (repeatable)")
+    p.add_argument("--case", type=Path, help="the case YAML, for F_max and the nominal pressure")
+    _add_set(p)
+    p.add_argument("-o", "--output", type=Path, default=Path("results/compare"))
+    p.set_defaults(func=cmd_compare)
 
     # report
     p = sub.add_parser("report", help="characterization report of a material card",
