@@ -30,7 +30,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from scipy.linalg import solve_banded
+from scipy.linalg import lapack, lu_factor, lu_solve
 
 from foamsmc.materials import friction
 from foamsmc.materials.viscosity import shear_thinning
@@ -56,6 +56,13 @@ class State:
     @property
     def X(self) -> float:
         return float(self.x[-1])
+
+    @property
+    def dx(self) -> np.ndarray:
+        """Cell lengths (m), computed once per state."""
+        if getattr(self, "_dx", None) is None or self._dx_of is not self.x:
+            self._dx, self._dx_of = np.diff(self.x), self.x
+        return self._dx
 
     def copy(self) -> "State":
         return dataclasses.replace(self, x=self.x.copy(), v=self.v.copy(), rho=self.rho.copy(),
@@ -132,7 +139,7 @@ class Model:
 
     def masses(self, s: State) -> np.ndarray:
         """Cell masses per unit width rho h dx (kg/m), invariant on the Lagrangian grid."""
-        return s.rho * s.h * np.diff(s.x)
+        return s.rho * s.h * s.dx
 
     # ------------------------------------------------------------------ physics
     def fields(self, s: State, v: np.ndarray, hdot: float, dt: float, eta0: float,
@@ -142,7 +149,7 @@ class Model:
         A4: the closure's (A_xxxx, A_yyxx, A_xyxx) of s.A (the orientation lags by a step).
         """
         h = s.h + hdot * dt
-        dx_old = np.diff(s.x)
+        dx_old = s.dx
         Dzz = np.log(h / s.h) / dt
         if self.stretched:
             X = s.X + v[-1] * dt
@@ -182,12 +189,12 @@ class Model:
         h = s.h + hdot * dt
         lam = friction.effective_coefficient(v[1:], self.fr.lambda_, self.fr.m, self.fr.v0,
                                              self.fr.v_floor)
-        dxn = 0.5 * (f.dx + np.r_[f.dx[1:], 0.0])     # length belonging to nodes 1..N
-        drag = 2.0 / h * lam * v[1:] * dxn
-        sig_right = np.r_[f.sigma_xx[1:], 0.0]         # traction-free front
-        R = sig_right - f.sigma_xx - drag
+        dxn = 0.5 * f.dx                               # length belonging to nodes 1..N
+        dxn[:-1] += 0.5 * f.dx[1:]
+        R = -f.sigma_xx - 2.0 / h * lam * v[1:] * dxn
+        R[:-1] += f.sigma_xx[1:]                       # the front node: traction-free
         if self.inertia:
-            rho_n = 0.5 * (f.rho + np.r_[f.rho[1:], f.rho[-1]])
+            rho_n = 0.5 * (f.rho + np.append(f.rho[1:], f.rho[-1]))
             R -= rho_n * dxn * (v[1:] - s.v[1:]) / dt
         R = R / P_SCALE
         if front is not None:                          # the front is held (tool end reached)
@@ -211,7 +218,7 @@ class Model:
         v, hdot = s.v.copy(), s.hdot
         if front is not None:
             v[-1] = front
-        dx_old = np.diff(s.x)
+        dx_old = s.dx
 
         def evaluate(v, hdot):
             R, f = self.residual(s, v, hdot, dt, eta0, mass, A4, front)
@@ -241,26 +248,28 @@ class Model:
                 J, dF = self._jacobian(evaluate, v, hdot, R, cells)
                 eh = 1e-7 * max(abs(hdot), V_SCALE)
                 Rh, gh, _, _, _ = evaluate(v, hdot + eh)
-                cache = self._jac_cache = (kind, J, dF, (Rh - R) / eh, (gh - g) / eh)
+                try:
+                    lu = self._factor(J)
+                except (np.linalg.LinAlgError, ValueError):
+                    self._jac_cache = None
+                    return None
+                cache = self._jac_cache = (kind, lu, dF, (Rh - R) / eh, (gh - g) / eh)
                 fresh, linear = True, None
             else:
                 fresh = fresh and norm <= 0.25 * last   # a stall forces a refresh next time
             if linear is None:
-                _, J, dF, bh, dh_ = cache
+                _, lu, dF, bh, dh_ = cache
                 c = (0.0 if hold is not None else self._dg_dF(s, hdot, F, dt)) * dF
-                try:  # bordered system [J b; c d] [dv; dh] = [R; g] by the Schur complement
-                    y2 = self._solve(J, bh)
-                except (np.linalg.LinAlgError, ValueError):
-                    self._jac_cache = None
-                    return None
+                # bordered system [J b; c d] [dv; dh] = [R; g] by the Schur complement
+                y2 = self._solve(lu, bh)
                 denom = dh_ - c @ y2
                 if denom == 0 or not np.isfinite(denom):
                     self._jac_cache = None
                     return None
-                linear = (J, c, y2, denom)
-            J, c, y2, denom = linear
+                linear = (lu, c, y2, denom)
+            lu, c, y2, denom = linear
             last = norm
-            y1 = self._solve(J, R)
+            y1 = self._solve(lu, R)
             dh = (g - c @ y1) / denom
             dv = y1 - y2 * dh
             # damp updates that would invert a cell or jump far from the previous branch of
@@ -268,7 +277,7 @@ class Model:
             alpha = 1.0
             for _ in range(40):
                 vt = v[1:] - alpha * dv
-                if (np.all(dx_old + np.diff(np.r_[0.0, vt]) * dt > 0)
+                if (np.all(dx_old + np.diff(vt, prepend=0.0) * dt > 0)
                         and abs(alpha * dh) <= 0.5 * abs(hdot) + V_SCALE):
                     break
                 alpha *= 0.5
@@ -323,11 +332,24 @@ class Model:
             J[0, up] = dR[up - 1]                     # row j-1, column j
             lo = cols[cols + 1 < N]
             J[2, lo] = dR[lo + 1]                     # row j+1, column j
-            dF[cols] = dc[cols] + np.r_[dc[1:], 0.0][cols]
+            dF[cols] = dc[cols] + np.append(dc[1:], 0.0)[cols]
         return J, dF
 
-    def _solve(self, J, r):
-        return np.linalg.solve(J, r) if self.stretched else solve_banded((1, 1), J, r)
+    def _factor(self, J):
+        """LU factors of dR/dv, reused for every solve with this Jacobian."""
+        if self.stretched:
+            return lu_factor(J)
+        # banded rows: J[0, j] = a_{j-1, j}, J[1, j] = a_jj, J[2, j] = a_{j+1, j}
+        dl, d, du, du2, ipiv, info = lapack.dgttrf(J[2, :-1], J[1], J[0, 1:])
+        if info != 0:
+            raise np.linalg.LinAlgError("singular Jacobian")
+        return dl, d, du, du2, ipiv
+
+    def _solve(self, lu, r):
+        if self.stretched:
+            return lu_solve(lu, r)
+        x, info = lapack.dgttrs(*lu, r)
+        return x
 
     def _dg_dF(self, s, hdot, F, dt) -> float:
         """d g / d F of the press constraint (finite difference: g is linear or constant in F)."""
