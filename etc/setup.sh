@@ -29,3 +29,9 @@ setup_python() {
     export PATH="$VENV/bin:$PATH"
     export MPLBACKEND=Agg
 }
+
+# OpenFOAM: Debian's v1912 with headers and wmake from its source package (etc/openfoam.sh).
+setup_foam() {
+    source "$FOAMSMC_ROOT/etc/openfoam.sh"
+    setup_openfoam
+}

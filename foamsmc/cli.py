@@ -102,6 +102,39 @@ def cmd_compare(a) -> None:
     print(f"\nwrote {a.output}/compare.png and compare.csv")
 
 
+# ---------------------------------------------------------------- OpenFOAM case
+def cmd_build_case(a) -> None:
+    from foamsmc.config.case import load_case
+    from foamsmc.foam.build import Mesh, build_case
+    case = load_case(a.case, a.overrides)        # everything validated before anything is written
+    outdir = a.output or Path("results") / case.name / "foam"
+    build_case(case, outdir, overwrite=a.overwrite)
+    f, mesh = case.numerics.foam, Mesh.from_case(case)
+    print(f"smcFoam case of {case.name} in {outdir}: {f.dimension}, {mesh.n_cells} cells "
+          f"({f.cells_x} x {mesh.ny} x {f.cells_z}), strip {units.to(f.strip_width, 'mm'):g} mm "
+          f"of {units.to(case.geometry.tool_width, 'mm'):g} mm, {f.processors} processor(s)")
+    print(f"next: foamsmc run {outdir}   (or {outdir}/Allrun), then foamsmc post {outdir}")
+
+
+def cmd_run(a) -> None:
+    from foamsmc.foam.run import FoamRunError, run_case
+    try:
+        r = run_case(a.dir, np=a.np, resume=a.resume, progress=not a.quiet)
+    except FoamRunError as exc:
+        raise SystemExit(f"foamsmc: error: {exc}") from None
+    switch = f", switch to force control at {r.t_switch:.3f} s" if r.t_switch is not None else ""
+    print(f"smcFoam reached t = {r.time:g} s{switch} ({r.wall_time:.0f} s wall time); "
+          f"next: foamsmc post {a.dir}")
+
+
+def cmd_post(a) -> None:
+    from foamsmc.foam.post import post_case
+    out = post_case(a.dir, oned=not a.no_oned)
+    print((out / "summary.txt").read_text().rstrip())
+    print(f"wrote {out}/timeseries.csv, results.png"
+          + (", results_vs_oned.png, oned/" if not a.no_oned else "") + ", summary.txt")
+
+
 # ---------------------------------------------------------------- report
 def cmd_report(a) -> None:
     from foamsmc.characterization.overview import characterization_report
@@ -207,6 +240,36 @@ def build_parser() -> argparse.ArgumentParser:
     _add_set(p)
     p.add_argument("-o", "--output", type=Path, default=Path("results/compare"))
     p.set_defaults(func=cmd_compare)
+
+    # OpenFOAM case
+    p = sub.add_parser("build-case", help="write the smcFoam case folder of a case",
+                       description="Validate the case, then write its OpenFOAM case folder "
+                                   "(mesh, fields, dictionaries, Allrun; see docs/foam.md).")
+    p.add_argument("case", type=Path, help="case YAML (see cases/)")
+    p.add_argument("-o", "--output", type=Path, help="case folder (default results/CASE/foam)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace an existing case folder built before")
+    _add_set(p)
+    p.set_defaults(func=cmd_build_case)
+
+    p = sub.add_parser("run", help="run a built smcFoam case (mesh, solver, progress)",
+                       description="Run the case folder's Allrun: blockMesh, setFields, smcFoam "
+                                   "(in parallel with --np > 1), with a progress bar of the "
+                                   "simulated time; a failing step shows the end of its log.")
+    p.add_argument("dir", type=Path, help="case folder written by build-case")
+    p.add_argument("--np", type=int, help="processors (default: numerics.foam.processors)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue from the latest time, without re-meshing")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("post", help="timeseries.csv and plots of an smcFoam run",
+                       description="Convert postProcessing/press.dat into results/timeseries.csv "
+                                   "(the 1D model's columns), plot it, overlay the 1D model of "
+                                   "the same case and report the SMC lost through the vent.")
+    p.add_argument("dir", type=Path, help="case folder written by build-case")
+    p.add_argument("--no-oned", action="store_true", help="skip the 1D model overlay")
+    p.set_defaults(func=cmd_post)
 
     # report
     p = sub.add_parser("report", help="characterization report of a material card",

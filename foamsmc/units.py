@@ -25,6 +25,7 @@ SI = {
     "pressure": "Pa",
     "force": "N",
     "viscosity": "Pa*s",
+    "kinematic viscosity": "m^2/s",
     "friction coefficient": "Pa*s/m",
     "temperature": "K",
     "temperature difference": "K",
@@ -39,7 +40,7 @@ SI = {
 EXAMPLE = {
     "length": "4.5 mm", "time": "10 s", "velocity": "-1 mm/s", "rate": "0.1 1/s",
     "mass": "1 kg", "density": "1480 kg/m^3", "pressure": "122 bar", "force": "4400 kN",
-    "viscosity": "72 kPa s", "friction coefficient": "3.0 MN s/m^3",
+    "viscosity": "72 kPa s", "kinematic viscosity": "1e-3 m^2/s", "friction coefficient": "3.0 MN s/m^3",
     "temperature": "145 degC", "temperature difference": "105.96 K",
     "specific heat": "1530 J/(kg K)", "conductivity": "0.163 W/(m K)",
     "heat transfer coefficient": "403 W/(m^2 K)", "area": "0.03 mm^2", "dimensionless": "0.6",

@@ -8,11 +8,13 @@ too (``--set material.friction.lambda="0 MPa s/m"``).
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Literal
 
 import pydantic
 
+from foamsmc import units
 from foamsmc.config.material import Material, card_path
 from foamsmc.config.quantity import Q, Strict
 from foamsmc.config.yamlio import Document
@@ -117,8 +119,47 @@ class OneD(Strict):
     inertia: bool = False
 
 
+class Foam(Strict):
+    """Numerics of the smcFoam case (foamsmc.foam, docs/foam.md): mesh, time steps, parallel run.
+
+    The mesh spans x in [0, tool_length] (a block edge at stack_length), a strip of
+    ``strip_width`` in y and the gap z in [0, stack_height]; the vent is the top
+    ``vent_fraction`` of the end wall, rounded to whole cells so the z spacing stays uniform.
+    """
+
+    dimension: Literal["2d", "3d"] = "2d"
+    strip_width: Q("length", gt=0) = 0.05
+    cells_x: int = pydantic.Field(default=160, ge=2)
+    cells_z: int = pydantic.Field(default=8, ge=2)
+    cells_y: int = pydantic.Field(default=10, ge=1)        # 3d only; 2d has one cell
+    max_courant: float = pydantic.Field(default=0.5, gt=0, le=1)
+    delta_t: Q("time", gt=0) = 1e-4                        # initial step
+    max_delta_t: Q("time", gt=0) = 1e-3
+    write_interval: Q("time", gt=0) = 0.1
+    processors: int = pydantic.Field(default=1, ge=1)
+    vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)
+    air_viscosity: Q("kinematic viscosity", gt=0) = 1e-3
+
+    @pydantic.model_validator(mode="after")
+    def _check(self):
+        if self.delta_t > self.max_delta_t:
+            raise ValueError(f"delta_t ({self.delta_t:g} s) exceeds max_delta_t "
+                             f"({self.max_delta_t:g} s)")
+        if not 1 <= self.vent_cells <= self.cells_z - 1:
+            raise ValueError(f"vent_fraction {self.vent_fraction:g} of cells_z {self.cells_z} "
+                             f"gives {self.vent_cells} vent cells: the vent and the end wall "
+                             "below it need at least one cell each")
+        return self
+
+    @property
+    def vent_cells(self) -> int:
+        """Cells of the gap beside the vent (the top of the end wall)."""
+        return math.floor(self.cells_z * self.vent_fraction + 0.5)
+
+
 class Numerics(Strict):
     oned: OneD = OneD()
+    foam: Foam = Foam()
 
 
 class Output(Strict):
@@ -170,3 +211,55 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
     case.material._card_dir = card_dir
     case._file = str(path)
     return case
+
+
+def case_document(case: Case) -> dict:
+    """The validated case as a YAML-ready mapping that validates back to the same values.
+
+    Every quantity is written in its SI unit with all its digits (``"0.0045 m"``), the
+    material card inline, compaction tables read from files inline (in Pa): a resolved,
+    self-contained copy (what ``foamsmc build-case`` stores as DIR/case.yaml).
+    """
+    schema = Case.model_json_schema()
+    defs = schema.get("$defs", {})
+
+    def walk(value, s):
+        while "$ref" in s:
+            s = defs[s["$ref"].rsplit("/", 1)[-1]]
+        if "anyOf" in s:
+            if value is None:
+                return None
+            s = next(b for b in s["anyOf"] if b.get("type") != "null")
+        dim = s.get("description") if s.get("type") == "string" else None
+        if dim in units.SI and isinstance(value, float):
+            return value if dim == "dimensionless" else f"{value!r} {units.SI[dim]}"
+        if isinstance(value, dict):
+            props = s.get("properties", {})
+            extra = s.get("additionalProperties", {})
+            return {k: walk(v, props.get(k, extra if isinstance(extra, dict) else {}))
+                    for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            items = s.get("prefixItems")
+            return [walk(v, items[i] if items else s.get("items", {})) for i, v in enumerate(value)]
+        return value
+
+    doc = walk(case.model_dump(by_alias=True), schema)
+    base = case.material._card_dir
+    for name, table in case.material.compaction.tables.items():
+        if table.file is not None:
+            strain, pressure = table.arrays(base)
+            doc["material"]["compaction"]["tables"][name] = {
+                "source": f"{table.source} (from {table.file})".strip(),
+                "hencky_strain": strain.tolist(), "pressure": pressure.tolist(),
+                "pressure_unit": "Pa"}
+    return doc
+
+
+def write_case(case: Case, path: str | Path) -> None:
+    """Write :func:`case_document` of ``case`` as YAML to ``path``."""
+    import yaml
+    head = (f"# Resolved copy of {case.file or 'a case'}: validated, SI units, material inline.\n"
+            "# Written by foamsmc; read back with foamsmc.config.case.load_case.\n")
+    text = yaml.safe_dump(case_document(case), sort_keys=False, default_flow_style=None,
+                          allow_unicode=True, width=100)
+    Path(path).write_text(head + text)

@@ -1,0 +1,327 @@
+"""`foamsmc build-case`: the smcFoam case folder of a validated case.
+
+Every file comes from a text template in templates/ (placeholders ``@name``, so OpenFOAM's
+and the shell's ``$`` stay as they are) filled with the case's values in SI; what the files
+hold is the contract of docs/foam_case_contract.md.  The mesh is block-structured and
+known here exactly (:class:`Mesh`), so the initial temperature is written per cell without
+running blockMesh first; :func:`check_cell_centres` compares it with OpenFOAM's cell centres.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import shutil
+import string
+from pathlib import Path
+
+import numpy as np
+
+from foamsmc.config.case import Case, write_case
+from foamsmc.errors import InputError
+from foamsmc.oned.temperature import ChargeTemperature
+
+ROOT = Path(__file__).resolve().parents[2]
+TEMPLATES = ROOT / "templates"
+
+#: The files of a case, rendered from templates/ of the same path.
+FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "system/fvSolution",
+         "system/setFieldsDict", "system/decomposeParDict",
+         "constant/g", "constant/transportProperties", "constant/thermalProperties",
+         "constant/pressProperties",
+         "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "Allrun")
+
+#: Air displaced by the stack (SI): density, specific heat, conductivity.
+AIR = {"rho": 1.2, "Cp": 1005.0, "kappa": 0.026}
+
+#: Patch names: the y faces are empty in 2d (one cell) and symmetry planes in 3d.
+SIDES = {"2d": ("frontAndBack", "empty"), "3d": ("sides", "symmetry")}
+
+
+class _Template(string.Template):
+    """``@name`` / ``@{name}`` placeholders; an @ not followed by a name (the shell's
+    ``"$@"``) is text, ``@@`` is one @."""
+
+    delimiter = "@"
+    pattern = (r"@(?:(?P<escaped>@)|(?P<named>[A-Za-z_][A-Za-z0-9_]*)"
+               r"|\{(?P<braced>[A-Za-z_][A-Za-z0-9_]*)\}|(?P<invalid>(?!)))")
+
+
+def num(v: float) -> str:
+    """A number for an OpenFOAM dictionary: 12 significant digits, no trailing zeros."""
+    return f"{float(v):.12g}"
+
+
+def vec(v) -> str:
+    return "(" + " ".join(num(c) for c in v) + ")"
+
+
+# --------------------------------------------------------------------------- mesh
+
+@dataclasses.dataclass(frozen=True)
+class Mesh:
+    """The block-structured mesh of the gap at first contact (SI).
+
+    Block edges along each axis and cells per block: x is split at the stack end (so
+    that setFields' box holds exactly the stack), z at the bottom of the vent; y is one
+    block of the strip width, centred on y = 0.  Blocks are listed z-block by z-block,
+    x fastest, and blockMesh numbers cells block by block, x fastest, then y, then z.
+    """
+
+    xs: tuple[float, ...]
+    nx: tuple[int, ...]
+    ys: tuple[float, float]
+    ny: int
+    zs: tuple[float, float, float]
+    nz: tuple[int, int]
+    sides: tuple[str, str]
+
+    @classmethod
+    def from_case(cls, case: Case) -> "Mesh":
+        g, f = case.geometry, case.numerics.foam
+        L, Ls, h0 = g.tool_length, g.stack_length, g.stack_height
+        if Ls < L:
+            n1 = min(max(math.floor(f.cells_x * Ls / L + 0.5), 1), f.cells_x - 1)
+            xs, nx = (0.0, Ls, L), (n1, f.cells_x - n1)
+        else:
+            xs, nx = (0.0, L), (f.cells_x,)
+        nz_low = f.cells_z - f.vent_cells
+        zs = (0.0, h0 * nz_low / f.cells_z, h0)       # uniform spacing h0/cells_z in z
+        ny = f.cells_y if f.dimension == "3d" else 1
+        w = f.strip_width
+        return cls(xs, nx, (-0.5 * w, 0.5 * w), ny, zs, (nz_low, f.vent_cells),
+                   SIDES[f.dimension])
+
+    @property
+    def blocks(self) -> list[tuple[int, int]]:
+        """(x block, z block) in blockMeshDict order."""
+        return [(i, k) for k in range(len(self.nz)) for i in range(len(self.nx))]
+
+    @property
+    def n_cells(self) -> int:
+        return sum(self.nx) * self.ny * sum(self.nz)
+
+    def _vertex(self, i: int, j: int, k: int) -> int:
+        return i + len(self.xs) * (j + 2 * k)
+
+    def _hex(self, i: int, k: int) -> list[int]:
+        v = self._vertex
+        return [v(i, 0, k), v(i + 1, 0, k), v(i + 1, 1, k), v(i, 1, k),
+                v(i, 0, k + 1), v(i + 1, 0, k + 1), v(i + 1, 1, k + 1), v(i, 1, k + 1)]
+
+    def cells(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cell centres (N, 3) in m and the z layer (0 at the bottom mold) of each cell,
+        in blockMesh's cell order."""
+        centres, layers = [], []
+
+        def mid(a, b, n):
+            return a + (np.arange(n) + 0.5) * (b - a) / n
+
+        for i, k in self.blocks:
+            xc = mid(self.xs[i], self.xs[i + 1], self.nx[i])
+            yc = mid(self.ys[0], self.ys[1], self.ny)
+            zc = mid(self.zs[k], self.zs[k + 1], self.nz[k])
+            Z, Y, X = np.meshgrid(zc, yc, xc, indexing="ij")      # x fastest, then y, then z
+            centres.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
+            K = np.meshgrid(sum(self.nz[:k]) + np.arange(self.nz[k]), yc, xc, indexing="ij")[0]
+            layers.append(K.ravel())
+        return np.concatenate(centres), np.concatenate(layers)
+
+    def block_mesh_entries(self) -> dict[str, str]:
+        """The vertices, blocks and boundary of blockMeshDict."""
+        verts = [f"    {vec((x, y, z))}    // {self._vertex(i, j, k)}"
+                 for k, z in enumerate(self.zs) for j, y in enumerate(self.ys)
+                 for i, x in enumerate(self.xs)]
+        blocks = [f"    hex ({' '.join(map(str, self._hex(i, k)))}) "
+                  f"({self.nx[i]} {self.ny} {self.nz[k]}) simpleGrading (1 1 1)"
+                  for i, k in self.blocks]
+        last_x, last_z = len(self.nx) - 1, len(self.nz) - 1
+        # faces with outward normals, from the hex's vertices
+        face = {"z-": (0, 3, 2, 1), "z+": (4, 5, 6, 7), "x-": (0, 4, 7, 3), "x+": (1, 2, 6, 5),
+                "y-": (0, 1, 5, 4), "y+": (3, 7, 6, 2)}
+        patches = [
+            ("bottomMold", "wall", [(i, 0, "z-") for i in range(len(self.nx))]),
+            ("topMold", "wall", [(i, last_z, "z+") for i in range(len(self.nx))]),
+            ("closedEnd", "wall", [(0, k, "x-") for k in range(len(self.nz))]),
+            ("endWall", "wall", [(last_x, 0, "x+")]),
+            ("vent", "patch", [(last_x, 1, "x+")]),
+            (self.sides[0], self.sides[1],
+             [(i, k, s) for i, k in self.blocks for s in ("y-", "y+")]),
+        ]
+        boundary = []
+        for name, kind, faces in patches:
+            quads = "\n".join(
+                "            (" + " ".join(str(self._hex(i, k)[n]) for n in face[s]) + ")"
+                for i, k, s in faces)
+            boundary.append(f"    {name}\n    {{\n        type {kind};\n        faces\n        (\n"
+                            f"{quads}\n        );\n    }}")
+        return {"vertices": "\n".join(verts), "blocks": "\n".join(blocks),
+                "boundary": "\n".join(boundary)}
+
+
+# --------------------------------------------------------------------------- temperature
+
+def stack_temperature(case: Case) -> np.ndarray:
+    """Temperature (K) of the pre-heated stack at the heights of the mesh's cell layers.
+
+    ChargeTemperature's conduction profile (``process.preheat_time`` on the bottom mold,
+    gap conductance, adiabatic top) on a slab grid of r * cells_z cells, r the smallest odd
+    number that makes it at least as fine as ``numerics.oned.thickness_cells``: a slab
+    cell centre then lies at each layer centre z_k = (k + 1/2) h0 / cells_z.
+    """
+    nz = case.numerics.foam.cells_z
+    r = max(1, -(-case.numerics.oned.thickness_cells // nz))
+    r += 1 - r % 2
+    oned = case.numerics.oned.model_copy(update={"temperature": "conduction",
+                                                 "thickness_cells": r * nz})
+    fine = case.model_copy(update={"numerics": case.numerics.model_copy(update={"oned": oned})})
+    profile = ChargeTemperature(fine).profile
+    return profile[np.arange(nz) * r + r // 2]
+
+
+def initial_temperature(case: Case, mesh: Mesh | None = None) -> np.ndarray:
+    """Temperature (K) of every cell in blockMesh order: the stack profile in the stack
+    (cell centre x < stack_length, setFields' box), the initial temperature in the air."""
+    mesh = mesh or Mesh.from_case(case)
+    centres, layers = mesh.cells()
+    stack = centres[:, 0] < case.geometry.stack_length
+    return np.where(stack, stack_temperature(case)[layers], case.process.initial_temperature)
+
+
+def _scalar_list(values: np.ndarray) -> str:
+    return (f"nonuniform List<scalar>\n{len(values)}\n(\n"
+            + "\n".join(num(v) for v in values) + "\n)\n")
+
+
+# --------------------------------------------------------------------------- rendering
+
+def decompose_par_dict(n: int) -> str:
+    """system/decomposeParDict for ``n`` processors (simple: slices along the flow)."""
+    return _render("system/decomposeParDict", {"n": str(int(n))})
+
+
+def _render(name: str, values: dict[str, str]) -> str:
+    text = (TEMPLATES / name).read_text()
+    try:
+        return _Template(text).substitute(values)
+    except (KeyError, ValueError) as exc:          # a template bug, not the user's
+        raise RuntimeError(f"template {TEMPLATES / name}: placeholder {exc} not filled") from None
+
+
+def _check_names(case: Case) -> None:
+    for name in case.geometry.sensors:
+        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+            raise InputError("sensor names must be words of letters, digits and _ (they name "
+                             "dictionary entries and press.dat columns)", file=case.file,
+                             key=f"geometry.sensors.{name}")
+
+
+def render(case: Case) -> dict[str, str]:
+    """Text of every file of the case (relative path -> text), nothing written."""
+    _check_names(case)
+    g, m, p, pr, f = case.geometry, case.material, case.process, case.press, case.numerics.foam
+    mesh = Mesh.from_case(case)
+    v, fr, th = m.viscosity, m.friction, m.thermal
+    sides, sides_type = mesh.sides
+    margin = (g.tool_length, f.strip_width, g.stack_height)
+    values = {
+        "caseName": case.name, "root": str(ROOT),
+        "geometry": (f"tool {num(g.tool_length)} m, strip {num(f.strip_width)} m of the tool's "
+                     f"{num(g.tool_width)} m, gap {num(g.stack_height)} m; stack to "
+                     f"x = {num(g.stack_length)} m; vent above z = {num(mesh.zs[1])} m"),
+        **mesh.block_mesh_entries(),
+        "endTime": num(case.output.max_time), "deltaT": num(f.delta_t),
+        "writeInterval": num(f.write_interval), "maxCo": num(f.max_courant),
+        "maxDeltaT": num(f.max_delta_t),
+        "boxMin": vec([-c for c in margin]),
+        "boxMax": vec((g.stack_length, margin[1], 2 * margin[2])),
+        "n": str(f.processors),
+        "D1": num(v.D1), "shearRate0": num(v.shear_rate_0), "nVisc": num(v.n),
+        "Tstar": num(v.T_star), "alpha1": num(v.alpha1), "alpha2": num(v.alpha2),
+        "rho": num(m.density), "airNu": num(f.air_viscosity), "airRho": num(AIR["rho"]),
+        "smcCp": num(th.specific_heat), "smcKappa": num(th.conductivity),
+        "airCp": num(AIR["Cp"]), "airKappa": num(AIR["kappa"]),
+        "widthScale": num(g.tool_width / f.strip_width),
+        "profile": "\n".join(f"    ({num(gap)} {num(speed)})" for gap, speed in pr.profile),
+        "maxForce": num(pr.max_force), "controller": pr.controller,
+        "controlPeriod": num(pr.control_period), "Pp": num(pr.P_p), "Pi": num(pr.P_i),
+        "Kp": num(pr.pi.K_p), "Ti": num(pr.pi.T_i),
+        "endAfterSwitch": num(case.output.end_after_switch),
+        "sensors": "\n".join(f"    {n:<8s}{num(s.x)};" for n, s in g.sensors.items()),
+        "sides": sides, "sidesType": sides_type,
+        "lambda": num(fr.lambda_), "m": num(fr.m), "v0": num(fr.v0),
+        "T0": num(p.initial_temperature), "Tmold": num(p.mold_temperature),
+        "conductance": num(th.gap_conductance), "preheat": num(p.preheat_time),
+        "internalField": _scalar_list(initial_temperature(case, mesh)),
+    }
+    return {name: _render(name, values) for name in FILES}
+
+
+def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
+    """Write the smcFoam case of the validated ``case`` into ``outdir``; returns its path.
+
+    Everything is rendered before anything is written, into a sibling folder renamed
+    into place at the end.  An existing non-empty ``outdir`` is refused unless
+    ``overwrite`` and it holds an earlier build (case.yaml or system/controlDict).
+    Besides the files of :data:`FILES`: case.yaml (the resolved case, for ``foamsmc post``)
+    and an empty case.foam for ParaView.
+    """
+    outdir = Path(outdir)
+    if outdir.exists() and (not outdir.is_dir() or any(outdir.iterdir())):
+        if not overwrite:
+            raise InputError("exists and is not empty; give --overwrite to replace it",
+                             file=str(outdir))
+        if not ((outdir / "case.yaml").is_file() or (outdir / "system" / "controlDict").is_file()):
+            raise InputError("is not a case folder built by foamsmc; not replacing it",
+                             file=str(outdir))
+    files = render(case)
+    tmp = outdir.parent / f".{outdir.name}.part"
+    shutil.rmtree(tmp, ignore_errors=True)
+    try:
+        for name, text in files.items():
+            path = tmp / name
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+        (tmp / "Allrun").chmod(0o755)
+        write_case(case, tmp / "case.yaml")
+        (tmp / "case.foam").touch()
+        if outdir.exists():
+            shutil.rmtree(outdir)
+        tmp.rename(outdir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return outdir
+
+
+# --------------------------------------------------------------------------- check
+
+def check_cell_centres(case_dir: str | Path) -> float:
+    """Compare OpenFOAM's cell centres (postProcess -func writeCellCentres) of a meshed
+    case with :class:`Mesh`'s, on which 0/T was written; returns the largest difference
+    (m).  Raises RuntimeError if any differs by more than 1e-9 of the domain extent."""
+    from foamsmc.config.case import load_case
+    from foamsmc.foam.post import read_internal_field
+    from foamsmc.foam.run import foam_command
+    d = Path(case_dir)
+    case = load_case(d / "case.yaml")
+    mesh = Mesh.from_case(case)
+    expected, _ = mesh.cells()
+    foam_command(["postProcess", "-func", "writeCellCentres", "-time", "0"], d,
+                 "log.writeCellCentres")
+    try:
+        C = read_internal_field(d / "0" / "C")
+    finally:
+        for name in ("C", "Cx", "Cy", "Cz"):
+            (d / "0" / name).unlink(missing_ok=True)
+    if C.shape != expected.shape:
+        raise RuntimeError(f"{d}: blockMesh made {len(C)} cells, foamsmc expected "
+                           f"{len(expected)}; 0/T does not fit the mesh")
+    extent = np.array([mesh.xs[-1], mesh.ys[1] - mesh.ys[0], mesh.zs[-1]])
+    err = np.abs(C - expected)
+    if np.any(err > 1e-9 * extent):
+        i = int(np.argmax(np.max(err / extent, axis=1)))
+        raise RuntimeError(f"{d}: cell {i} lies at {C[i]} in OpenFOAM's mesh but at "
+                           f"{expected[i]} in foamsmc's: the cell order of 0/T is wrong")
+    return float(err.max())

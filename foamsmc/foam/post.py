@@ -1,0 +1,224 @@
+"""`foamsmc post`: an smcFoam run as the 1D model's outputs.
+
+postProcessing/press.dat (SI, one line per time step, docs/foam_case_contract.md) becomes
+DIR/results/timeseries.csv with the 1D model's column names and units where they apply
+(t, t_rel s; h mm; hdot mm/s; F kN; X mm if written; mode; p_<sensor> bar) plus smcMass
+and smcOut (g: the SMC in the domain and through the vent, for the whole tool width), the
+paper-style figure (results.png), the 1D model of the same case (results/oned/) and both
+in one figure (results_vs_oned.png), and summary.txt with the SMC lost through the vent.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from foamsmc import units
+from foamsmc.errors import InputError
+
+#: Columns press.dat must have (besides p_<sensor>).
+REQUIRED = ("t", "h", "hdot", "F", "mode", "smcMass", "smcOut")
+
+#: Largest acceptable SMC mass through the vent, relative to the initial mass.
+MAX_VENT_LOSS = 1e-3
+
+#: press.dat column -> (timeseries.csv unit, or None: dimensionless), in CSV order.
+UNITS = {"h": "mm", "hdot": "mm/s", "F": "kN", "X": "mm", "T_avg": "degC",
+         "Axx": None, "Ayy": None, "Axy": None}
+
+
+class VentLossWarning(UserWarning):
+    """More SMC than :data:`MAX_VENT_LOSS` of the initial mass left through the vent."""
+
+
+def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
+    """The columns of press.dat (SI; ``mode`` as strings), sorted by time.
+
+    The header is the first ``# t h hdot ...`` line; later comment lines are skipped.
+    A time written twice (a resumed run appending) keeps its last line.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("no such file: has smcFoam run? (foamsmc run DIR)", file=str(path))
+    header, rows = None, []
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        s = line.strip()
+        if not s:
+            continue
+        if s.startswith("#"):
+            header = header or s.lstrip("#").split()
+            continue
+        if header is None:
+            raise InputError("expected the header line '# t h hdot F mode ...' first",
+                             file=str(path), line=n)
+        vals = s.split()
+        if len(vals) != len(header):
+            raise InputError(f"{len(vals)} values for {len(header)} columns", file=str(path),
+                             line=n)
+        rows.append((n, vals))
+    if header is None or not rows:
+        raise InputError("no header or no data lines", file=str(path))
+    missing = [c for c in REQUIRED if c not in header]
+    if missing:
+        raise InputError(f"missing columns {', '.join(missing)} (header: {' '.join(header)})",
+                         file=str(path))
+    cols: dict[str, np.ndarray] = {}
+    for j, name in enumerate(header):
+        raw = [vals[j] for _, vals in rows]
+        if name == "mode":
+            cols[name] = np.array(raw)
+            continue
+        try:
+            cols[name] = np.array(raw, dtype=float)
+        except ValueError:
+            bad = next(n for n, vals in rows if not _is_number(vals[j]))
+            raise InputError(f"column '{name}': not a number", file=str(path), line=bad) from None
+    t = cols["t"]
+    last = len(t) - 1 - np.unique(t[::-1], return_index=True)[1]     # last line of each time
+    return {k: v[last] for k, v in cols.items()}
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
+
+
+def switch_time(data: dict[str, np.ndarray]) -> float | None:
+    """Time (s) of the first line in force control, None if the press never switched."""
+    force = np.flatnonzero(data["mode"] == "force")
+    return float(data["t"][force[0]]) if force.size else None
+
+
+def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """press.dat columns in engineers' units, keyed like foamsmc.oned.output.frame where
+    they apply; ``t_plot`` (s) is the time relative to the switch, for plotting."""
+    t = data["t"]
+    ts = switch_time(data)
+    fr = {"t": t, "t_rel": np.where(t >= ts, t - ts, np.nan) if ts is not None
+          else np.full_like(t, np.nan)}
+    fr["t_plot"] = t - (ts or 0.0)
+    for key, unit in UNITS.items():
+        if key in data:
+            fr[key] = units.to(data[key], unit) if unit else data[key]
+    fr["mode"] = data["mode"]
+    for key in data:
+        if key.startswith("p_"):
+            fr[key] = units.to(data[key], "bar")
+    fr["smcMass"] = units.to(data["smcMass"], "g")
+    fr["smcOut"] = units.to(data["smcOut"], "g")
+    # CSV order: the 1D model's, then the masses
+    order = ["t", "t_rel", "t_plot", "h", "hdot", "F", "X", "mode", "T_avg"]
+    keys = [k for k in order if k in fr] + [k for k in fr if k not in order]
+    return {k: fr[k] for k in keys}
+
+
+def read_internal_field(path: str | Path) -> np.ndarray:
+    """internalField of an ASCII OpenFOAM field file: (N,) scalars or (N, 3) vectors; a
+    uniform value as a 0-d or (3,) array."""
+    path = Path(path)
+    text = path.read_text()
+    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
+    if m:
+        return np.array(m.group(1).strip("() \n").split(), dtype=float).squeeze()
+    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(", text)
+    if not m:
+        raise InputError("no ASCII internalField", file=str(path))
+    n, depth, start = int(m.group(2)), 1, m.end()
+    for par in re.finditer(r"[()]", text[start:]):
+        depth += 1 if par.group() == "(" else -1
+        if depth == 0:
+            break
+    body = text[start:start + par.start()]
+    vals = np.array(re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", body), dtype=float)
+    width = {"scalar": 1, "vector": 3}.get(m.group(1))
+    if width is None or vals.size != n * width:
+        raise InputError(f"expected {n} {m.group(1)} values, read {vals.size}", file=str(path))
+    return vals if width == 1 else vals.reshape(n, 3)
+
+
+def vent_loss(data: dict[str, np.ndarray]) -> float:
+    """SMC mass through the vent at the end relative to the initial mass in the domain."""
+    return float(data["smcOut"][-1] / data["smcMass"][0])
+
+
+def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
+    """The one-screen summary of a run."""
+    g = case.geometry
+    t, F, h = data["t"], data["F"], data["h"]
+    ts = switch_time(data)
+    m0_case = case.material.density * g.stack_length * g.stack_height * g.tool_width
+    loss = vent_loss(data)
+    balance = (data["smcMass"][-1] + data["smcOut"][-1]) / data["smcMass"][0] - 1.0
+    lines = [f"smcFoam run of {case.name} ({case_dir}): t = {t[0]:g} .. {t[-1]:g} s, "
+             f"{len(t)} time steps"]
+    if ts is None:
+        lines.append(f"  the force never reached F_max = {units.to(case.press.max_force, 'kN'):g}"
+                     f" kN (peak {units.to(F.max(), 'kN'):.0f} kN)")
+    else:
+        lines.append(f"  switch to force control   {ts:8.3f} s after first contact, gap "
+                     f"{units.to(float(np.interp(ts, t, h)), 'mm'):.3f} mm")
+    lines += [f"  peak force                {units.to(F.max(), 'kN'):8.1f} kN",
+              f"  final gap                 {units.to(h[-1], 'mm'):8.3f} mm"]
+    sensors = [k for k in data if k.startswith("p_")]
+    if sensors:
+        lines.append("  final sensor pressures (bar): " + ", ".join(
+            f"{k[2:]} {units.to(data[k][-1], 'bar'):.1f}" for k in sensors))
+    lines += [f"  SMC mass                  {data['smcMass'][0]:.6g} kg at the start "
+              f"(case: {m0_case:.6g} kg), balance error {balance:.1e} (relative)",
+              f"  through the vent          {data['smcOut'][-1]:.4g} kg = {loss * 100:.3g} % of "
+              f"the initial mass (limit {MAX_VENT_LOSS * 100:g} %)"]
+    if loss >= MAX_VENT_LOSS:
+        lines.append("  WARNING: more SMC than the limit left through the vent: the vent is too "
+                     "large or too close to the flow front (numerics.foam.vent_fraction)")
+    return "\n".join(lines)
+
+
+def post_case(case_dir: str | Path, oned: bool = True) -> Path:
+    """Write DIR/results/ from DIR/postProcessing/press.dat; returns the results folder.
+
+    ``oned``: also run the 1D model of the case stored at build time (DIR/case.yaml) into
+    results/oned/ and draw both in results_vs_oned.png.  Warns (VentLossWarning) if the
+    SMC lost through the vent reaches :data:`MAX_VENT_LOSS` of the initial mass.
+    """
+    from foamsmc import plots
+    from foamsmc.config.case import load_case
+    from foamsmc.oned import output
+    d = Path(case_dir)
+    if not (d / "case.yaml").is_file():
+        raise InputError("no case.yaml: not a case folder built by `foamsmc build-case`",
+                         file=str(d))
+    case = load_case(d / "case.yaml")
+    data = read_press_dat(d / "postProcessing" / "press.dat")
+    out = d / "results"
+    out.mkdir(exist_ok=True)
+    fr = frame(data)
+    output.write_csv(out / "timeseries.csv", *output.timeseries_rows(fr))
+    shown = dict(fr)
+    for k in ("Axx", "Ayy"):                       # not computed by smcFoam yet
+        shown.setdefault(k, np.full_like(fr["t"], np.nan))
+    runs = [(f"{case.name} (smcFoam)", shown)]
+    _save(plots.results_figure(runs, case), out / "results.png")
+    if oned:
+        from foamsmc.oned import run
+        result = run(case, progress=False)
+        output.write(result, out / "oned")
+        _save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(result))], case),
+              out / "results_vs_oned.png")
+    text = summary(data, case, d)
+    (out / "summary.txt").write_text(text + "\n")
+    if vent_loss(data) >= MAX_VENT_LOSS:
+        warnings.warn(f"{d}: {vent_loss(data) * 100:.3f} % of the SMC left through the vent "
+                      f"(limit {MAX_VENT_LOSS * 100:g} %)", VentLossWarning, stacklevel=2)
+    return out
+
+
+def _save(fig, path: Path) -> None:
+    import matplotlib.pyplot as plt
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

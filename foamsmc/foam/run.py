@@ -1,0 +1,291 @@
+"""`foamsmc run`: run a built case through its Allrun, following the solver's log.
+
+The case's Allrun is the one definition of the steps (blockMesh, setFields, decomposePar,
+the solver, reconstructPar); this module starts it, checks the mesh against the 0/T that
+build-case wrote, and reads the solver's log line by line while it grows: ``Time = <t>``
+drives a progress bar of simulated time against endTime (with ETA), smcFoam's
+``Press: t = ..., h = ..., hdot = ..., F = ..., mode = ...`` lines its status.  A failing
+step raises :class:`FoamRunError` with the end of that step's log.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+from foamsmc.errors import InputError
+from foamsmc.foam.build import ROOT, decompose_par_dict
+
+#: Lines of a failing step's log shown in the error.
+TAIL = 30
+
+_TIME = re.compile(r"^Time = ([-+]?\d*\.?\d+(?:[eE][-+]?\d+)?)\s*$")
+_PRESS = re.compile(r"^Press:\s*(t\s*=.*?)\s*$")      # the per-step line, not the events
+_FAILED = re.compile(r"^FAILED: (.*?)(?: \(log: (\S+)\))?\s*$")
+
+
+class FoamRunError(RuntimeError):
+    """An OpenFOAM step of a case failed; the message ends with the end of its log."""
+
+
+@dataclasses.dataclass
+class RunResult:
+    """What a run reached: the case folder, the last simulated time (s), the switch to
+    force control (s, None if not seen), the wall time (s)."""
+
+    case_dir: Path
+    time: float
+    t_switch: float | None
+    wall_time: float
+
+
+def tail(path: Path, n: int = TAIL) -> str:
+    """The last ``n`` lines of a text file ('' if it does not exist)."""
+    try:
+        return "".join(path.read_text(errors="replace").splitlines(keepends=True)[-n:])
+    except FileNotFoundError:
+        return ""
+
+
+def foam_command(argv: list[str], cwd: str | Path, log: str) -> None:
+    """Run one OpenFOAM utility in the project's environment (etc/openfoam.sh,
+    setup_openfoam) in ``cwd``, its output in ``cwd/log``; FoamRunError on failure."""
+    cwd = Path(cwd)
+    script = f'source "{ROOT}/etc/openfoam.sh" && setup_openfoam >/dev/null && exec "$@"'
+    with (cwd / log).open("w") as fh:
+        rc = subprocess.run(["bash", "-c", script, "bash", *argv], cwd=cwd, stdout=fh,
+                            stderr=subprocess.STDOUT).returncode
+    if rc:
+        raise FoamRunError(f"{' '.join(argv)} failed in {cwd} (exit code {rc}); last {TAIL} "
+                           f"lines of {cwd / log}:\n{tail(cwd / log)}")
+
+
+def parse_line(line: str) -> dict | None:
+    """What a solver log line reports: ``{"t": t}`` for ``Time = t``, the press state for
+    smcFoam's per-step ``Press: t = ..., h = ..., mode = ...`` (numbers as SI floats, mode
+    a string), None for any other line (also for smcFoam's other ``Press:`` lines: start,
+    switch, next control period, end)."""
+    m = _TIME.match(line)
+    if m:
+        return {"t": float(m.group(1))}
+    m = _PRESS.match(line)
+    if m:
+        out = {}
+        for item in m.group(1).split(","):
+            key, sep, value = item.partition("=")
+            if sep:
+                key, value = key.strip(), value.strip()
+                try:
+                    out[key] = float(value)
+                except ValueError:
+                    out[key] = value
+        return out or None
+    return None
+
+
+class Progress:
+    """Simulated time against endTime from the solver's log lines: a tqdm bar on a
+    terminal, a status line every 10 % of endTime otherwise (``enabled=False``: silent).
+    At the switch to force control the end becomes t_switch + endAfterSwitch."""
+
+    def __init__(self, start: float, end: float, end_after_switch: float, enabled: bool):
+        self.t, self.end, self.after = start, end, end_after_switch
+        self.press: dict = {}
+        self.t_switch: float | None = None
+        self.enabled, self.bar, self._next = enabled, None, start
+        if enabled:
+            from tqdm import tqdm
+            self.bar = tqdm(total=end, initial=start, unit="s", desc="smcFoam", disable=None,
+                            bar_format="{desc} {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s "
+                                       "simulated [{elapsed}<{remaining}]{postfix}")
+            if self.bar.disable:
+                self.bar = None
+
+    def switched_before(self, press_dat: Path) -> None:
+        """Take the switch time of an earlier part of the run from its press.dat, if any."""
+        from foamsmc.foam.post import read_press_dat, switch_time
+        try:
+            ts = switch_time(read_press_dat(press_dat))
+        except InputError:
+            return
+        if ts is not None and ts <= self.t:
+            self._switched(ts)
+
+    def _switched(self, ts: float) -> None:
+        self.t_switch = ts
+        self.end = min(self.end, ts + self.after)
+        if self.bar is not None:
+            self.bar.total = self.end
+
+    def feed(self, line: str) -> None:
+        info = parse_line(line)
+        if not info:
+            return
+        if "mode" in info or "h" in info:
+            self.press = info
+            if self.t_switch is None and info.get("mode") == "force":
+                self._switched(float(info.get("t", self.t)))
+        if isinstance(info.get("t"), float):
+            self._advance(info["t"])
+
+    def _advance(self, t: float) -> None:
+        self.t = t
+        if self.bar is not None:
+            if self.press:
+                self.bar.set_postfix_str(self._status(), refresh=False)
+            self.bar.update(min(t, self.end) - self.bar.n)
+        elif self.enabled and t >= self._next:
+            print(f"smcFoam t = {t:.4g} s of {self.end:.4g} s  {self._status()}", flush=True)
+            self._next = t + 0.1 * self.end
+
+    def _status(self) -> str:
+        p = self.press
+        parts = []
+        if isinstance(p.get("h"), float):
+            parts.append(f"h {p['h'] * 1e3:.3f} mm")
+        if isinstance(p.get("F"), float):
+            parts.append(f"F {p['F'] * 1e-3:.0f} kN")
+        if "mode" in p:
+            parts.append(str(p["mode"]))
+        return ", ".join(parts)
+
+    def write(self, text: str) -> None:
+        if self.bar is not None:
+            self.bar.write(text)
+        elif self.enabled:
+            print(text, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _entry(path: Path, key: str) -> str:
+    """The value of a top-level ``key value;`` entry of an OpenFOAM dictionary."""
+    m = re.search(rf"^\s*{key}\s+([^;]+);", path.read_text(), re.M)
+    if not m:
+        raise InputError(f"no '{key}' entry", file=str(path))
+    return m.group(1).strip()
+
+
+def times(case_dir: Path) -> list[float]:
+    """Time folders of the case (and of processor0), sorted."""
+    out = set()
+    for d in (case_dir, case_dir / "processor0"):
+        if d.is_dir():
+            for p in d.iterdir():
+                try:
+                    if p.is_dir():
+                        out.add(float(p.name))
+                except ValueError:
+                    pass
+    return sorted(out)
+
+
+def _case_dir(case_dir: str | Path) -> Path:
+    d = Path(case_dir)
+    if not (d / "Allrun").is_file() or not (d / "system" / "controlDict").is_file():
+        raise InputError("not a case folder built by `foamsmc build-case` (no Allrun or "
+                         "system/controlDict)", file=str(d))
+    return d
+
+
+def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
+    """./Allrun ARGS in ``d``; follow the solver log into ``progress``; raise on failure."""
+    app = _entry(d / "system" / "controlDict", "application")
+    log = d / f"log.{app}"
+    offset = log.stat().st_size if log.exists() else 0    # -resume appends to the log
+    proc = subprocess.Popen(["bash", "./Allrun", *args], cwd=d, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, bufsize=1)
+    said: list[str] = []
+
+    def relay():
+        for line in proc.stdout:
+            said.append(line.rstrip("\n"))
+            if progress is not None and line.startswith("Running "):
+                progress.write(line.rstrip("\n"))
+
+    reader = threading.Thread(target=relay, daemon=True)
+    reader.start()
+    partial = ""
+
+    def follow():
+        nonlocal offset, partial
+        if progress is None or not log.exists():
+            return
+        with log.open("rb") as fh:
+            fh.seek(offset)
+            chunk = fh.read()
+        offset += len(chunk)
+        lines = (partial + chunk.decode(errors="replace")).split("\n")
+        partial = lines.pop()
+        for line in lines:
+            progress.feed(line)
+
+    try:
+        while proc.poll() is None:
+            follow()
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        proc.terminate()
+        proc.wait()
+        raise
+    reader.join()
+    follow()
+    if proc.returncode:
+        failed = [m for m in map(_FAILED.match, said) if m]
+        if failed and failed[-1].group(2):
+            what, name = failed[-1].group(1), failed[-1].group(2)
+            raise FoamRunError(f"{what} failed in {d} (exit code {proc.returncode}); last "
+                               f"{TAIL} lines of {d / name}:\n{tail(d / name)}")
+        raise FoamRunError(f"./Allrun {' '.join(args)} failed in {d} (exit code "
+                           f"{proc.returncode}):\n" + "\n".join(said[-TAIL:]))
+
+
+def prepare_case(case_dir: str | Path) -> Path:
+    """Mesh and initial fields (./Allrun -prepare: blockMesh, alpha.smc, setFields), then
+    :func:`foamsmc.foam.build.check_cell_centres`."""
+    from foamsmc.foam.build import check_cell_centres
+    d = _case_dir(case_dir)
+    _allrun(d, ["-prepare"], None)
+    check_cell_centres(d)
+    return d
+
+
+def run_case(case_dir: str | Path, np: int | None = None, resume: bool = False,
+             progress: bool = True) -> RunResult:
+    """Run the case in ``case_dir`` to its end.
+
+    Fresh: :func:`prepare_case`, then the solver from t = 0 (refused by Allrun if the case
+    has results).  ``resume``: the solver from the latest time, no re-meshing.  ``np``:
+    processors (rewrites system/decomposeParDict; None keeps the case's
+    ``numerics.foam.processors``).  ``progress``: bar (or status lines off a terminal).
+    """
+    d = _case_dir(case_dir)
+    if np is not None:
+        if np < 1:
+            raise InputError(f"--np must be at least 1, got {np}")
+        dpd = d / "system" / "decomposeParDict"
+        if int(_entry(dpd, "numberOfSubdomains")) != np:
+            dpd.write_text(decompose_par_dict(np))
+    t0 = time.perf_counter()
+    if not resume:
+        if progress:
+            print(f"meshing {d} (log.blockMesh, log.setFields)", flush=True)
+        prepare_case(d)
+    control = d / "system" / "controlDict"
+    end = float(_entry(control, "endTime"))
+    after = float(_entry(d / "constant" / "pressProperties", "endAfterSwitch"))
+    start = times(d)[-1] if resume and times(d) else 0.0
+    bar = Progress(start, end, after, progress)
+    if resume:
+        bar.switched_before(d / "postProcessing" / "press.dat")
+    try:
+        _allrun(d, ["-resume"], bar)
+    finally:
+        bar.close()
+    return RunResult(d, bar.t, bar.t_switch, time.perf_counter() - t0)

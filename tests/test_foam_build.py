@@ -1,0 +1,360 @@
+"""The smcFoam case pipeline: build-case writes the case's values in SI, blockMesh and
+setFields make the stack and the temperature profile foamsmc wrote, run follows the solver
+(a stand-in script here: smcFoam is built separately) and post converts press.dat."""
+
+import csv
+import os
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+
+from foamsmc.cli import main
+from foamsmc.config.case import load_case
+from foamsmc.errors import InputError
+from foamsmc.foam import build_case, post_case, run_case
+from foamsmc.foam.build import Mesh, stack_temperature
+from foamsmc.foam.post import VentLossWarning, read_internal_field, read_press_dat
+from foamsmc.foam.run import FoamRunError, Progress, foam_command, parse_line, prepare_case
+from foamsmc.materials import thermal
+from foamsmc.oned.temperature import ChargeTemperature
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "cases" / "press_rheometer_75.yaml"
+COARSE = ["numerics.foam.cells_x=16", "numerics.foam.cells_z=4"]
+# OpenFOAM (Debian's v1912) is installed here and in CI (etc/openfoam.sh installs it).
+needs_openfoam = pytest.mark.skipif(not Path("/usr/bin/blockMesh").exists(),
+                                    reason="OpenFOAM (blockMesh) is not installed")
+
+
+def parsed(d: Path, name: str):
+    return ParsedParameterFile(str(d / name))
+
+
+@pytest.fixture(scope="module")
+def case():
+    return load_case(CASE, COARSE)
+
+
+@pytest.fixture(scope="module")
+def built(case, tmp_path_factory):
+    return build_case(case, tmp_path_factory.mktemp("foam") / "case")
+
+
+@pytest.fixture(scope="module")
+def meshed(built, tmp_path_factory):
+    """A copy of the built case after blockMesh and setFields, with cell centres and volumes."""
+    d = tmp_path_factory.mktemp("meshed") / "case"
+    shutil.copytree(built, d)
+    prepare_case(d)                    # ./Allrun -prepare, then foamsmc's cell-centre check
+    foam_command(["postProcess", "-func", "writeCellCentres", "-time", "0"], d, "log.C")
+    foam_command(["postProcess", "-func", "writeCellVolumes", "-time", "0"], d, "log.V")
+    return d
+
+
+# --------------------------------------------------------------------------- dictionaries
+
+def test_dictionaries_hold_the_case_in_si(case, built):
+    g, m, pr = case.geometry, case.material, case.press
+    press = parsed(built, "constant/pressProperties")
+    assert press["maxForce"] == pytest.approx(pr.max_force, rel=1e-12) == 4.4e6
+    assert press["widthScale"] == pytest.approx(g.tool_width / 0.05, rel=1e-12) == 9
+    assert press["profile"] == [[0.01, -0.001], [0, -0.001]]
+    assert press["sensors"] == pytest.approx({n: s.x for n, s in g.sensors.items()}, rel=1e-12)
+    assert press["sensors"]["P2"] == pytest.approx(0.146)
+    assert (press["controller"], press["controlPeriod"], press["endAfterSwitch"]) == \
+        ("exact", 0.01, 8)
+    assert (press["Pp"], press["Pi"], press["Kp"], press["Ti"]) == (0.5, 0.5, 0.5, 0.05)
+    assert (press["topPatch"], press["bottomPatch"]) == ("topMold", "bottomMold")
+
+    tp = parsed(built, "constant/transportProperties")
+    assert tp["phases"] == ["smc", "air"] and tp["sigma"] == 0
+    wlf, v = tp["smc"]["crossWLFCoeffs"], m.viscosity
+    for key, want in (("D1", v.D1), ("shearRate0", v.shear_rate_0), ("n", v.n),
+                      ("Tstar", v.T_star), ("alpha1", v.alpha1), ("alpha2", v.alpha2),
+                      ("rho", m.density)):
+        assert wlf[key] == pytest.approx(want, rel=1e-12), key
+    assert (wlf["D1"], wlf["Tstar"], wlf["alpha2"]) == pytest.approx((72e3, 313.88, 105.96))
+    assert tp["smc"]["transportModel"] == "crossWLF" and tp["smc"]["rho"] == 1480
+    assert tp["air"]["nu"] == pytest.approx(1e-3) and tp["air"]["transportModel"] == "Newtonian"
+
+    th = parsed(built, "constant/thermalProperties")
+    assert th["smc"]["Cp"] == 1530 and th["smc"]["kappa"] == pytest.approx(0.163)
+    assert parsed(built, "constant/g")["value"] == "(0 0 0)" or \
+        list(parsed(built, "constant/g")["value"]) == [0, 0, 0]
+
+    ctl = parsed(built, "system/controlDict")
+    assert ctl["application"] == "smcFoam" and ctl["endTime"] == case.output.max_time == 60
+    assert (ctl["deltaT"], ctl["maxDeltaT"], ctl["writeInterval"], ctl["maxCo"]) == \
+        pytest.approx((1e-4, 1e-3, 0.1, 0.5))
+    assert str(ctl["adjustTimeStep"]) == "yes"
+    assert parsed(built, "system/decomposeParDict")["numberOfSubdomains"] == 1
+
+    U = parsed(built, "0/U")["boundaryField"]
+    for patch, moving in (("bottomMold", "false"), ("topMold", "true")):
+        bc = U[patch]
+        assert bc["type"] == "powerLawSlip" and bc["alpha"] == "alpha.smc"
+        assert (bc["lambda"], bc["m"], bc["v0"]) == pytest.approx((3e6, 0.6, 1e-3))
+        assert str(bc["moving"]) == moving
+    assert U["vent"]["type"] == "pressureInletOutletVelocity"
+    assert U["frontAndBack"]["type"] == "empty"
+    T = parsed(built, "0/T")["boundaryField"]["bottomMold"]
+    assert T["type"] == "moldHeatFlux"
+    assert (T["Tmold"], T["conductance"]) == pytest.approx((418.15, 403))
+    assert parsed(built, "0/p_rgh")["boundaryField"]["vent"]["type"] == "totalPressure"
+    assert os.access(built / "Allrun", os.X_OK)
+    assert str(ROOT / "etc" / "openfoam.sh") in (built / "Allrun").read_text()
+
+
+def test_case_copy_validates_back_to_the_same_case(case, built):
+    assert load_case(built / "case.yaml").model_dump() == case.model_dump()
+
+
+def test_3d_strip_has_symmetric_sides(tmp_path):
+    c = load_case(CASE, COARSE + ["numerics.foam.dimension=3d", "numerics.foam.cells_y=3"])
+    d = build_case(c, tmp_path / "c3")
+    assert parsed(d, "0/U")["boundaryField"]["sides"]["type"] == "symmetry"
+    assert "sides" in (d / "system/blockMeshDict").read_text()
+    assert Mesh.from_case(c).n_cells == 16 * 3 * 4
+
+
+# --------------------------------------------------------------------------- mesh and fields
+
+def _points(d: Path) -> np.ndarray:
+    """constant/polyMesh/points as an (N, 3) array."""
+    text = (d / "constant/polyMesh/points").read_text()
+    num = r"([-+0-9.eE]+)"
+    return np.array(re.findall(rf"\({num} {num} {num}\)", text[text.index("}"):]), dtype=float)
+
+
+@needs_openfoam
+def test_mesh_stack_and_temperature(case, meshed):
+    g, f = case.geometry, case.numerics.foam
+    pts = _points(meshed)
+    assert pts.min(axis=0) == pytest.approx([0, -f.strip_width / 2, 0], abs=1e-15)
+    assert pts.max(axis=0) == pytest.approx([g.tool_length, f.strip_width / 2, g.stack_height],
+                                            rel=1e-12)
+    C = read_internal_field(meshed / "0/C")
+    V = read_internal_field(meshed / "0/V")
+    alpha = read_internal_field(meshed / "0/alpha.smc")
+    assert len(C) == len(V) == len(alpha) == 16 * 4
+    stack = g.stack_length * g.stack_height * f.strip_width
+    assert np.sum(alpha * V) == pytest.approx(stack, rel=1e-9)
+    assert np.sum(V) == pytest.approx(g.tool_length * g.stack_height * f.strip_width, rel=1e-9)
+
+    # 0/T at the cell centres OpenFOAM reports: ChargeTemperature's profile in the stack
+    T = read_internal_field(meshed / "0/T")
+    r = 11                             # the odd refinement of 4 layers to >= 40 slab cells
+    fine = case.model_copy(update={"numerics": case.numerics.model_copy(update={
+        "oned": case.numerics.oned.model_copy(update={"thickness_cells": 4 * r})})})
+    profile = ChargeTemperature(fine).profile
+    zc = fine.numerics.oned.thickness_cells
+    z_slab = (np.arange(zc) + 0.5) * g.stack_height / zc
+    in_stack = C[:, 0] < g.stack_length
+    assert in_stack.sum() == 12 * 4
+    want = np.where(in_stack, np.interp(C[:, 2], z_slab, profile), case.process.initial_temperature)
+    assert T == pytest.approx(want, abs=1e-8)
+    # and the physics: the exact pre-heating solution (paper section 2.1) to 0.1 K
+    th = case.material.thermal
+    exact = thermal.robin_slab_series(C[in_stack, 2], case.process.preheat_time, g.stack_height,
+                                      th.conductivity, th.gap_conductance, case.material.density,
+                                      th.specific_heat, case.process.initial_temperature,
+                                      case.process.mold_temperature)
+    assert T[in_stack] == pytest.approx(exact, abs=0.1)
+    T_layers = stack_temperature(case)
+    assert T_layers[0] > T_layers[-1] > case.process.initial_temperature
+
+
+# --------------------------------------------------------------------------- bad input
+
+def test_bad_case_fails_before_anything_is_written(tmp_path, capsys):
+    out = tmp_path / "never"
+    assert main(["build-case", str(CASE), "-o", str(out), "--set", "numerics.foam.cells_z=0"]) == 2
+    err = capsys.readouterr().err
+    assert "numerics.foam.cells_z" in err and "press_rheometer_75.yaml" in err
+    assert not out.exists()
+    with pytest.raises(InputError, match="vent_fraction"):
+        load_case(CASE, ["numerics.foam.vent_fraction=0.01"])
+    with pytest.raises(InputError, match="air_viscosity"):
+        load_case(CASE, ["numerics.foam.air_viscosity=1e-3"])      # no unit
+
+
+def test_existing_folder_is_kept_unless_overwrite(case, tmp_path):
+    other = tmp_path / "mine"
+    other.mkdir()
+    (other / "notes.txt").write_text("keep me")
+    with pytest.raises(InputError, match="not empty"):
+        build_case(case, other)
+    with pytest.raises(InputError, match="not a case folder"):
+        build_case(case, other, overwrite=True)
+    assert (other / "notes.txt").read_text() == "keep me"
+    d = build_case(case, tmp_path / "c")
+    build_case(load_case(CASE, COARSE + ["numerics.foam.processors=2"]), d, overwrite=True)
+    assert parsed(d, "system/decomposeParDict")["numberOfSubdomains"] == 2
+
+
+# --------------------------------------------------------------------------- post
+
+def _press_dat(path: Path, case, t_switch=1.5, vent_kg=2e-4, repeat_from=None):
+    """A synthetic press.dat: closing at 1 mm/s, force control from t_switch."""
+    g = case.geometry
+    t = np.round(np.arange(0, 3.0001, 0.01), 10)
+    h = g.stack_height - 1e-3 * np.minimum(t, t_switch)
+    F = np.minimum(4.4e6, 4.4e6 * t / t_switch)
+    mode = np.where(t >= t_switch, "force", "velocity")
+    m0 = case.material.density * g.stack_length * g.stack_height * g.tool_width
+    sensors = list(g.sensors)
+    lines = ["# t h hdot F mode smcMass smcOut " + " ".join(f"p_{n}" for n in sensors)]
+    for i in range(len(t)):
+        out = vent_kg * t[i] / t[-1]
+        p = [1.2e7 * (1 - s.x / g.tool_length) * t[i] / 3 for s in g.sensors.values()]
+        lines.append(f"{t[i]:.10g} {h[i]:.10g} {-1e-3 if t[i] < t_switch else 0:g} {F[i]:.10g} "
+                     f"{mode[i]} {m0 - out:.10g} {out:.10g} " + " ".join(f"{v:.10g}" for v in p))
+    if repeat_from is not None:                      # a resumed run writing times again
+        lines += [ln for ln in lines[1:] if float(ln.split()[0]) >= repeat_from]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+    return {"t": t, "h": h, "F": F, "mode": mode, "m0": m0}
+
+
+def _rows(path: Path) -> tuple[list[str], list[dict]]:
+    with path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    return list(rows[0]), rows
+
+
+def test_post_converts_press_dat(case, built, tmp_path):
+    d = tmp_path / "post"
+    shutil.copytree(built, d)
+    syn = _press_dat(d / "postProcessing/press.dat", case, repeat_from=2.5)
+    out = post_case(d, oned=False)
+    header, rows = _rows(out / "timeseries.csv")
+    assert header == ["t", "t_rel", "h", "hdot", "F", "mode"] + \
+        [f"p_{n}" for n in case.geometry.sensors] + ["smcMass", "smcOut"]
+    assert len(rows) == len(syn["t"])                  # the repeated times are merged
+    F = np.array([float(r["F"]) for r in rows])
+    assert F == pytest.approx(syn["F"] / 1e3, abs=1e-4)          # kN
+    assert [float(r["h"]) for r in rows] == pytest.approx(syn["h"] * 1e3, abs=1e-6)  # mm
+    assert float(rows[0]["hdot"]) == pytest.approx(-1.0)                          # mm/s
+    i = int(np.argmax(syn["t"] >= 1.5))
+    assert rows[i - 1]["t_rel"] == "" and float(rows[i]["t_rel"]) == 0.0
+    assert float(rows[-1]["t_rel"]) == pytest.approx(1.5)
+    assert rows[-1]["mode"] == "force" and rows[0]["mode"] == "velocity"
+    p = read_press_dat(d / "postProcessing/press.dat")
+    assert float(rows[-1]["p_P1"]) == pytest.approx(p["p_P1"][-1] / 1e5, abs=1e-5)   # bar
+    assert float(rows[0]["smcMass"]) == pytest.approx(syn["m0"] * 1e3, abs=1e-4)     # g
+    assert float(rows[-1]["smcOut"]) == pytest.approx(0.2, abs=1e-4)
+    assert (out / "results.png").is_file()
+    text = (out / "summary.txt").read_text()
+    assert "0.0111 %" in text and "WARNING" not in text    # 0.2 g of 1798 g
+
+
+def test_post_warns_about_vent_loss_and_overlays_oned(case, built, tmp_path):
+    d = tmp_path / "leak"
+    shutil.copytree(built, d)
+    _press_dat(d / "postProcessing/press.dat", case, vent_kg=0.01)   # 0.56 %
+    with pytest.warns(VentLossWarning, match="vent"):
+        out = post_case(d, oned=True)
+    assert "WARNING" in (out / "summary.txt").read_text()
+    assert (out / "results_vs_oned.png").is_file() and (out / "oned/timeseries.csv").is_file()
+
+
+def test_press_dat_errors_name_the_file(tmp_path):
+    f = tmp_path / "press.dat"
+    f.write_text("# t h hdot F mode\n0 0.0045 -0.001 0 velocity\n")
+    with pytest.raises(InputError, match="missing columns smcMass, smcOut") as e:
+        read_press_dat(f)
+    assert str(f) in str(e.value)
+    f.write_text("# t h hdot F mode smcMass smcOut\n0 0.0045 -0.001 velocity 1 0\n")
+    with pytest.raises(InputError, match=r"press.dat:2: 6 values for 7 columns"):
+        read_press_dat(f)
+
+
+# --------------------------------------------------------------------------- run
+
+def test_log_lines_and_progress():
+    assert parse_line("Time = 0.0125") == {"t": 0.0125}
+    assert parse_line("Time = 1e-05") == {"t": 1e-05}
+    assert parse_line("Press: t = 1.5, h = 0.0030, hdot = -0.001, F = 4.4e+06, mode = force") == \
+        {"t": 1.5, "h": 0.003, "hdot": -0.001, "F": 4.4e6, "mode": "force"}
+    assert parse_line("Courant Number mean: 0.01 max: 0.4") is None
+    assert parse_line("Press: switch to force control at t = 1.3, h = 0.003, F = 4.4e6") is None
+    assert parse_line("Press: start at t = 0, h = 0.0045, hdot = -0.001") is None
+    p = Progress(0.0, 60.0, 8.0, enabled=False)
+    for line in ("Time = 1.5", "Press: t = 1.5, h = 0.003, hdot = -0.001, F = 4.4e6, mode = force",
+                 "Time = 1.6"):
+        p.feed(line)
+    assert (p.t, p.t_switch, p.end) == (1.6, 1.5, 9.5)
+
+
+FAKE_SOLVER = r'''#!/usr/bin/env python3
+"""Stands in for smcFoam: prints Time/Press lines, writes press.dat and time folders."""
+import os, pathlib, re, shutil, sys, time
+def entry(f, k):
+    return re.search(rf"^\s*{k}\s+([^;\s]+);", pathlib.Path(f).read_text(), re.M).group(1)
+end = float(entry("system/controlDict", "endTime"))
+after = float(entry("constant/pressProperties", "endAfterSwitch"))
+names = [p.name for p in pathlib.Path(".").iterdir() if p.is_dir()]
+times = sorted(float(n) for n in names if re.fullmatch(r"[0-9.]+(e-?\d+)?", n))
+t = times[-1] if entry("system/controlDict", "startFrom") == "latestTime" else 0.0
+print(f"Starting time loop at {t:g}", flush=True)
+dat = pathlib.Path("postProcessing/press.dat")
+dat.parent.mkdir(exist_ok=True)
+if not dat.exists():
+    dat.write_text("# t h hdot F mode smcMass smcOut p_P1\n")
+switch = 0.5
+while t < min(end, switch + after) - 1e-9:
+    t = round(t + 0.05, 10)
+    mode = "force" if t >= switch else "velocity"
+    print(f"Time = {t:g}\n\nPress: t = {t:g}, h = {0.0045 - 1e-3 * t:g}, hdot = -0.001, "
+          f"F = {1e6 * t:g}, mode = {mode}", flush=True)
+    with dat.open("a") as fh:
+        fh.write(f"{t:g} {0.0045 - 1e-3 * t:g} -0.001 {1e6 * t:g} {mode} 1.8 {1e-6 * t:g} 1e5\n")
+    if os.environ.get("FAKE_FAIL") and t >= 0.3:
+        print("--> FOAM FATAL ERROR: fake failure at t = %g" % t, flush=True)
+        sys.exit(1)
+    if abs(t / 0.25 - round(t / 0.25)) < 1e-9:
+        shutil.copytree("0", f"{t:g}")
+    time.sleep(0.01)
+print("End")
+'''
+
+
+@needs_openfoam
+def test_run_follows_the_solver_resumes_and_reports_failures(tmp_path, monkeypatch, capsys):
+    c = load_case(CASE, COARSE + ["output.end_after_switch=0.2 s", "output.max_time=1 s"])
+    d = build_case(c, tmp_path / "run")
+    bindir = tmp_path / "bin"
+    bindir.mkdir()
+    (bindir / "fakeSmcFoam").write_text(FAKE_SOLVER)
+    (bindir / "fakeSmcFoam").chmod(0o755)
+    monkeypatch.setenv("PATH", f"{bindir}:{os.environ['PATH']}")
+    ctl = d / "system/controlDict"
+    ctl.write_text(ctl.read_text().replace("application     smcFoam;",
+                                           "application     fakeSmcFoam;"))
+
+    r = run_case(d, progress=True)
+    assert r.time == pytest.approx(0.7) and r.t_switch == pytest.approx(0.5)
+    assert "smcFoam t = " in capsys.readouterr().out            # status lines off a terminal
+    assert (d / "constant/polyMesh/faces").is_file() and (d / "0/alpha.smc").is_file()
+
+    with pytest.raises(FoamRunError, match="has results already"):
+        run_case(d, progress=False)                             # a fresh run would re-mesh
+
+    r = run_case(d, resume=True, progress=False)                # from the latest time, 0.5
+    assert r.time == pytest.approx(0.7)
+    log = (d / "log.fakeSmcFoam").read_text()
+    assert "Starting time loop at 0\n" in log and "Starting time loop at 0.5\n" in log
+    assert "startFrom       latestTime;" in ctl.read_text()
+    assert len(read_press_dat(d / "postProcessing/press.dat")["t"]) == 14
+
+    shutil.rmtree(d / "0.5")
+    monkeypatch.setenv("FAKE_FAIL", "1")
+    with pytest.raises(FoamRunError) as e:
+        run_case(d, resume=True, progress=False)
+    msg = str(e.value)
+    assert "fakeSmcFoam failed" in msg and "FOAM FATAL ERROR: fake failure at t = 0.3" in msg
+    assert len(msg.splitlines()) <= 31
