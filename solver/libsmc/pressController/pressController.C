@@ -1,0 +1,429 @@
+/*---------------------------------------------------------------------------*\
+    foamsmc: compression molding of Sheet Molding Compound (smcFoam).
+    Built on OpenFOAM v1912; GPL-3.0-or-later like OpenFOAM.
+\*---------------------------------------------------------------------------*/
+
+#include "pressController.H"
+#include "Time.H"
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+    defineTypeNameAndDebug(pressController, 0);
+}
+
+const Foam::Enum<Foam::pressController::controllerType>
+Foam::pressController::controllerTypeNames
+({
+    { controllerType::exact, "exact" },
+    { controllerType::pi, "pi" },
+    { controllerType::piPaper, "pi_paper" },
+});
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::pressController::readParameters()
+{
+    const dictionary& dict = *this;
+
+    topPatch_ = dict.get<word>("topPatch");
+    bottomPatch_ = dict.get<word>("bottomPatch");
+    ventPatch_ = dict.lookupOrDefault<word>("ventPatch", "vent");
+    widthScale_ = dict.get<scalar>("widthScale");
+    profile_ = dict.get<List<Tuple2<scalar, scalar>>>("profile");
+    maxForce_ = dict.get<scalar>("maxForce");
+    controller_ = controllerTypeNames.lookupOrDefault
+    (
+        "controller",
+        dict,
+        controllerType::exact
+    );
+    controlPeriod_ = dict.lookupOrDefault<scalar>("controlPeriod", 0.01);
+    Pp_ = dict.lookupOrDefault<scalar>("Pp", 0.5);
+    Pi_ = dict.lookupOrDefault<scalar>("Pi", 0.5);
+    Kp_ = dict.lookupOrDefault<scalar>("Kp", 0.5);
+    Ti_ = dict.lookupOrDefault<scalar>("Ti", 0.05);
+    endAfterSwitch_ = dict.lookupOrDefault<scalar>("endAfterSwitch", 0);
+    switchTolerance_ = dict.lookupOrDefault<scalar>("switchTolerance", 1e-3);
+
+    // The same checks as foamsmc/config/case.py (Press)
+    if (profile_.empty())
+    {
+        FatalIOErrorInFunction(dict)
+            << "profile: give at least one (gap speed) pair"
+            << exit(FatalIOError);
+    }
+    forAll(profile_, i)
+    {
+        if (profile_[i].second() >= 0)
+        {
+            FatalIOErrorInFunction(dict)
+                << "profile: closing speeds must be negative (the gap"
+                << " shrinks), pair " << i << " is " << profile_[i]
+                << exit(FatalIOError);
+        }
+        if (i > 0 && profile_[i].first() >= profile_[i-1].first())
+        {
+            FatalIOErrorInFunction(dict)
+                << "profile: the gaps must decrease strictly from pair to"
+                << " pair, got " << profile_[i-1] << " then " << profile_[i]
+                << exit(FatalIOError);
+        }
+    }
+    if
+    (
+        widthScale_ <= 0 || maxForce_ <= 0 || controlPeriod_ <= 0
+     || Ti_ <= 0 || Kp_ < 0 || endAfterSwitch_ < 0
+     || switchTolerance_ < 0 || switchTolerance_ >= 1
+    )
+    {
+        FatalIOErrorInFunction(dict)
+            << "need widthScale > 0, maxForce > 0, controlPeriod > 0, Ti > 0,"
+            << " Kp >= 0, endAfterSwitch >= 0, 0 <= switchTolerance < 1"
+            << exit(FatalIOError);
+    }
+
+    sensorNames_.clear();
+    sensorX_.clear();
+    const dictionary* sensorsPtr = dict.findDict("sensors");
+    if (sensorsPtr)
+    {
+        // In the order of the file (the order of the columns of press.dat)
+        for (const entry& e : *sensorsPtr)
+        {
+            sensorNames_.append(e.keyword());
+            sensorX_.append(readScalar(e.stream()));
+        }
+    }
+}
+
+
+void Foam::pressController::accept
+(
+    const scalar hdot,
+    const scalar F,
+    const scalar dt
+)
+{
+    const scalar e = (maxForce_ - F)/maxForce_;
+
+    if (controller_ == controllerType::pi)
+    {
+        integral_ += dt*e/Ti_;
+    }
+    else if (controller_ == controllerType::piPaper)
+    {
+        epsSum_ += epsLast_*dt/2;
+        epsLast_ = e*hdotM_;
+    }
+    hdotLast_ = hdot;
+}
+
+
+void Foam::pressController::decide(const scalar t, const scalar F)
+{
+    const scalar Tc = controlPeriod_;
+    const scalar h0 = hdot_;
+    scalar h1 = h0;
+
+    if (controller_ == controllerType::piPaper)
+    {
+        h1 = hdotLast_ + Pp_*epsLast_ + Pi_*(epsSum_ + epsLast_*Tc/2);
+    }
+    else
+    {
+        // Linear model of the force at the end of the next period,
+        // F_1(h1) = a + b h1 (see the class description)
+        const scalar hRef = (mag(h0) > VSMALL ? h0 : hdotM_);
+        const scalar Sp = F/hRef;      // proportional model F ~ hdot
+
+        scalar S = Sp;
+        if
+        (
+            haveSensitivity_
+         && sensitivity_*Sp > 0
+         && mag(sensitivity_) < 5*mag(Sp)
+         && mag(sensitivity_) > 0.2*mag(Sp)
+        )
+        {
+            S = sensitivity_;
+        }
+        sensitivityUsed_ = S;
+
+        scalar a = F - S*hRef;
+        scalar b = S + drift_*Tc/hRef;
+        if (b*S <= 0)
+        {
+            // drift too strong to scale with the speed: keep it additive
+            a = F + drift_*Tc - S*hRef;
+            b = S;
+        }
+
+        if (controller_ == controllerType::exact)
+        {
+            h1 = (maxForce_ - a)/b;
+
+            // at most a factor 4 per period, never reversing the direction
+            const scalar lo = min(4*hRef, 0.25*hRef);
+            const scalar hi = max(4*hRef, 0.25*hRef);
+            h1 = min(max(h1, lo), hi);
+        }
+        else
+        {
+            // hdot = hdot_m (I + c e_1), c = T_c/T_i + K_p,
+            // e_1 = (maxForce - a - b h1)/maxForce: linear in h1
+            const scalar c = Tc/Ti_ + Kp_;
+            h1 =
+                hdotM_*(integral_ + c*(maxForce_ - a)/maxForce_)
+               /(1 + hdotM_*c*b/maxForce_);
+        }
+    }
+
+    hdot_ = h1;
+    periodEnd_ = t + Tc;
+}
+
+
+Foam::scalar Foam::pressController::tEnd() const
+{
+    if (switched_ && endAfterSwitch_ > 0)
+    {
+        return tSwitch_ + endAfterSwitch_;
+    }
+    return GREAT;
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::pressController::pressController(const objectRegistry& obr)
+:
+    IOdictionary
+    (
+        IOobject
+        (
+            "pressProperties",
+            obr.time().constant(),
+            obr,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE
+        )
+    ),
+    widthScale_(1),
+    maxForce_(GREAT),
+    controller_(controllerType::exact),
+    controlPeriod_(0.01),
+    Pp_(0.5),
+    Pi_(0.5),
+    Kp_(0.5),
+    Ti_(0.05),
+    endAfterSwitch_(0),
+    switchTolerance_(1e-3),
+    switched_(false),
+    tSwitch_(0),
+    periodEnd_(GREAT),
+    hdot_(0),
+    hdotM_(0),
+    integral_(1),
+    epsSum_(0),
+    epsLast_(0),
+    hdotLast_(0),
+    havePrev_(false),
+    tPrev_(0),
+    FPrev_(0),
+    hdotPrev_(0),
+    tHold_(0),
+    FHold_(0),
+    drift_(0),
+    haveSensitivity_(false),
+    sensitivity_(0),
+    sensitivityUsed_(0)
+{
+    readParameters();
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::scalar Foam::pressController::profileSpeed(const scalar h) const
+{
+    // numpy.interp(h, gaps[::-1], speeds[::-1]): gaps decrease
+    const label n = profile_.size();
+
+    if (h >= profile_[0].first())
+    {
+        return profile_[0].second();
+    }
+    if (h <= profile_[n-1].first())
+    {
+        return profile_[n-1].second();
+    }
+    for (label i = 1; i < n; ++i)
+    {
+        const scalar g0 = profile_[i-1].first();
+        const scalar g1 = profile_[i].first();
+        if (h >= g1)
+        {
+            const scalar w = (h - g1)/(g0 - g1);
+            return w*profile_[i-1].second() + (1 - w)*profile_[i].second();
+        }
+    }
+    return profile_[n-1].second();
+}
+
+
+void Foam::pressController::start(const scalar t, const scalar h)
+{
+    switched_ = false;
+    havePrev_ = false;
+    hdot_ = profileSpeed(h);
+    hdotLast_ = hdot_;
+    tPrev_ = t;
+
+    Info<< "Press: " << controllerName() << " control, maxForce "
+        << maxForce_ << " N, control period " << controlPeriod_ << " s";
+    if (endAfterSwitch_ > 0)
+    {
+        Info<< ", ends " << endAfterSwitch_ << " s after the switch";
+    }
+    Info<< nl << "Press: start at t = " << t << ", h = " << h
+        << ", hdot = " << hdot_ << endl;
+}
+
+
+Foam::scalar Foam::pressController::limitDeltaT
+(
+    const scalar t,
+    const scalar dt
+) const
+{
+    if (!switched_)
+    {
+        // land on the predicted crossing of maxForce (not below 1e-3 dt)
+        if (havePrev_ && drift_ > 0 && FPrev_ + drift_*dt > maxForce_)
+        {
+            const scalar dtHit = (maxForce_ - FPrev_)/drift_;
+            return max(min(dt, dtHit), 1e-3*dt);
+        }
+        return dt;
+    }
+
+    const scalar target = min(periodEnd_, tEnd());
+    const scalar remaining = target - t;
+
+    if (remaining <= tSmall())
+    {
+        return dt;
+    }
+
+    // equal steps to the end of the period
+    const label n = max(label(1), label(std::ceil(remaining/dt - 1e-6)));
+    return remaining/n;
+}
+
+
+void Foam::pressController::update
+(
+    const scalar t,
+    const scalar dt,
+    const scalar h,
+    const scalar F
+)
+{
+    const scalar hdotStep = hdot_;
+
+    // Drift dF/dt at fixed speed and sensitivity dF/dhdot at a speed change
+    if (havePrev_ && t - tPrev_ > VSMALL)
+    {
+        const bool sameSpeed =
+            mag(hdotStep - hdotPrev_)
+         <= 1e-9*max(mag(hdotStep), mag(hdotPrev_));
+
+        if (!switched_)
+        {
+            // velocity mode: the last step (lands the switch)
+            drift_ = (F - FPrev_)/(t - tPrev_);
+        }
+        else if (sameSpeed)
+        {
+            // force mode: over the period, from its first step (whose force
+            // carries the jump of the speed change) to now
+            if (t - tHold_ > VSMALL)
+            {
+                drift_ = (F - FHold_)/(t - tHold_);
+            }
+        }
+        else
+        {
+            // first step at a new speed: the jump of F, less the drift over
+            // the step (scaled to the new speed), over the speed change.
+            // Only changes of at least 2 % measure it above the noise of F.
+            if (mag(hdotStep - hdotPrev_) >= 0.02*mag(hdotPrev_))
+            {
+                const scalar scale =
+                    mag(hdotPrev_) > VSMALL ? hdotStep/hdotPrev_ : 1;
+                sensitivity_ =
+                    (F - FPrev_ - drift_*scale*(t - tPrev_))
+                   /(hdotStep - hdotPrev_);
+                haveSensitivity_ = true;
+            }
+        }
+    }
+    if (!havePrev_ || mag(hdotStep - hdotPrev_) > 1e-9*mag(hdotStep))
+    {
+        tHold_ = t;
+        FHold_ = F;
+    }
+
+    if (!switched_)
+    {
+        // not on the first step of a run: it carries the impulsive start of
+        // the charge from rest (U = 0), an inertial pressure ~ rho u X/deltaT
+        if (havePrev_ && F >= (1 - switchTolerance_)*maxForce_)
+        {
+            switched_ = true;
+            tSwitch_ = t;
+            hdotM_ = profileSpeed(h);
+            hdotLast_ = hdotStep;
+            integral_ = 1;
+            epsSum_ = 0;
+            epsLast_ = 0;
+            haveSensitivity_ = false;
+
+            Info<< "Press: switch to force control at t = " << t
+                << ", h = " << h << ", F = " << F
+                << " (hdot_m = " << hdotM_ << ")" << endl;
+
+            decide(t, F);
+        }
+        else
+        {
+            hdot_ = profileSpeed(h);
+        }
+    }
+    else
+    {
+        accept(hdotStep, F, dt);
+
+        if (t >= periodEnd_ - tSmall())
+        {
+            decide(t, F);
+        }
+    }
+
+    havePrev_ = true;
+    tPrev_ = t;
+    FPrev_ = F;
+    hdotPrev_ = hdotStep;
+}
+
+
+bool Foam::pressController::finished(const scalar t) const
+{
+    return t >= tEnd() - tSmall();
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,298 @@
+/*---------------------------------------------------------------------------*\
+    foamsmc: compression molding of Sheet Molding Compound (smcFoam).
+    Built on OpenFOAM v1912; GPL-3.0-or-later like OpenFOAM.
+-------------------------------------------------------------------------------
+Class
+    Foam::pressController
+
+Description
+    The virtual press of smcFoam, mirroring foamsmc/press.py (physics notes
+    2.1, docs/press.md), read from constant/pressProperties.
+
+    Velocity mode (all controllers, until F reaches maxForce): the closing
+    speed of a time step is the profile's speed at the gap h at the start of
+    the step, linearly interpolated between the (h_i, hdot_i) pairs (gaps
+    decreasing, constant beyond the ends). The time step is cut so that the
+    step lands on the predicted crossing of maxForce (from dF/dt of the last
+    step); the controller switches when F >= (1 - switchTolerance) maxForce.
+
+    Force mode: the press holds a closing speed over a control period
+    (controlPeriod) and chooses the next one from the state at the period's
+    end; the solver's time steps land on the period ends. Closing speeds are
+    negative; hdot_m is the profile speed at the switch.
+
+    - exact: dead-beat force control, F = maxForce at the end of every
+      period. The 3D model cannot re-solve the flow for trial speeds, so the
+      speed is a per-period Newton/secant update on a linear model of the
+      force at the end of the next period,
+
+          F_1(hdot_1) = F_0 + S (hdot_1 - hdot_0) + r T_c hdot_1/hdot_0,
+
+      with S = dF/dhdot measured at the last change of speed of at least
+      2 % (the jump of F over the first step at the new speed, corrected by
+      the drift) and r = dF/dt at fixed speed (over the period, from its
+      first step on), r scaled with the speed (viscous force ~ speed). S falls back to the
+      proportional model F/hdot when no measurement is available or the
+      measurement is off by more than a factor 5 (or of the wrong sign). The
+      speed may change by at most a factor 4 per period. F returns to
+      maxForce within a few periods (one, if F is proportional to hdot).
+    - pi: press.py's continuous PI on e = (maxForce - F)/maxForce,
+      hdot = hdot_m (I + T_c e/T_i + K_p e), I = 1 at the switch and
+      I += dt e/T_i over each accepted time step. press.py applies it
+      implicitly (e at the end of the period); here e at the end of the
+      period is predicted by the same linear model as for exact.
+    - pi_paper: the paper's law, explicit in the history:
+      hdot_{l+1} = hdot_l + P_p eps_l + P_i (sum (eps_i/2) dt + eps_l T_c/2),
+      eps = e hdot_m, one increment per period, the sums over time steps.
+
+    The run ends endAfterSwitch after the switch (finished()).
+
+Usage
+    constant/pressProperties:
+    \verbatim
+    topPatch        topMold;
+    bottomPatch     bottomMold;
+    ventPatch       vent;                   // optional, default vent
+    widthScale      9;                      // tool width / strip width
+    profile         ( (0.01 -0.001) (0 -0.001) );   // (gap speed), gaps decreasing
+    maxForce        4.4e6;
+    controller      exact;                  // exact | pi | pi_paper
+    controlPeriod   0.01;
+    Pp 0.5; Pi 0.5; Kp 0.5; Ti 0.05;
+    endAfterSwitch  8;                      // 0: run to endTime
+    switchTolerance 1e-3;                   // optional
+    sensors         { P1 0.032; P2 0.146; } // x positions on the bottom mold
+    \endverbatim
+
+SourceFiles
+    pressController.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef pressController_H
+#define pressController_H
+
+#include "IOdictionary.H"
+#include "Tuple2.H"
+#include "Enum.H"
+#include "scalarList.H"
+#include "wordList.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+
+/*---------------------------------------------------------------------------*\
+                       Class pressController Declaration
+\*---------------------------------------------------------------------------*/
+
+class pressController
+:
+    public IOdictionary
+{
+public:
+
+    //- The force-control laws
+    enum class controllerType
+    {
+        exact,
+        pi,
+        piPaper
+    };
+
+    static const Enum<controllerType> controllerTypeNames;
+
+
+private:
+
+    // Parameters
+
+        word topPatch_;
+        word bottomPatch_;
+        word ventPatch_;
+        scalar widthScale_;
+
+        //- Profile pairs (gap, speed), gaps decreasing
+        List<Tuple2<scalar, scalar>> profile_;
+
+        scalar maxForce_;
+        controllerType controller_;
+        scalar controlPeriod_;
+        scalar Pp_;
+        scalar Pi_;
+        scalar Kp_;
+        scalar Ti_;
+        scalar endAfterSwitch_;
+        scalar switchTolerance_;
+
+        wordList sensorNames_;
+        scalarList sensorX_;
+
+
+    // State
+
+        //- Force mode
+        bool switched_;
+
+        //- Time of the switch
+        scalar tSwitch_;
+
+        //- End of the current control period
+        scalar periodEnd_;
+
+        //- Closing speed of the next time step
+        scalar hdot_;
+
+        //- Profile speed at the switch
+        scalar hdotM_;
+
+        //- I of the continuous PI
+        scalar integral_;
+
+        //- Sum of eps_i dt/2 of the paper's law
+        scalar epsSum_;
+
+        //- Last eps of the paper's law
+        scalar epsLast_;
+
+        //- Last accepted closing speed
+        scalar hdotLast_;
+
+        //- Previous accepted step
+        bool havePrev_;
+        scalar tPrev_;
+        scalar FPrev_;
+        scalar hdotPrev_;
+
+        //- First step at the current speed (time, force)
+        scalar tHold_;
+        scalar FHold_;
+
+        //- dF/dt at fixed speed (velocity mode: the last step; force
+        //  mode: since the first step at the current speed)
+        scalar drift_;
+
+        //- Measured dF/dhdot (valid if haveSensitivity_)
+        bool haveSensitivity_;
+        scalar sensitivity_;
+
+        //- dF/dhdot used by the last decision
+        scalar sensitivityUsed_;
+
+
+    // Private Member Functions
+
+        //- Read and check the parameters
+        void readParameters();
+
+        //- Time tolerance
+        scalar tSmall() const
+        {
+            return 1e-8*controlPeriod_;
+        }
+
+        //- Record an accepted force-mode step (press.py: accept)
+        void accept(const scalar hdot, const scalar F, const scalar dt);
+
+        //- Closing speed of the next control period
+        void decide(const scalar t, const scalar F);
+
+        //- End of the run after the switch (GREAT if none)
+        scalar tEnd() const;
+
+
+public:
+
+    //- Runtime type information
+    TypeName("pressController");
+
+
+    // Constructors
+
+        //- Read constant/pressProperties of the registry (the mesh)
+        explicit pressController(const objectRegistry& obr);
+
+
+    //- Destructor
+    virtual ~pressController() = default;
+
+
+    // Member Functions
+
+        // Parameters
+
+            const word& topPatch() const { return topPatch_; }
+            const word& bottomPatch() const { return bottomPatch_; }
+            const word& ventPatch() const { return ventPatch_; }
+            scalar widthScale() const { return widthScale_; }
+            scalar maxForce() const { return maxForce_; }
+            const wordList& sensorNames() const { return sensorNames_; }
+            const scalarList& sensorX() const { return sensorX_; }
+            word controllerName() const
+            {
+                return controllerTypeNames[controller_];
+            }
+
+        // State
+
+            //- Closing speed for the next time step [m/s]
+            scalar speed() const { return hdot_; }
+
+            //- Force mode?
+            bool switched() const { return switched_; }
+
+            //- "velocity" or "force"
+            word mode() const { return switched_ ? "force" : "velocity"; }
+
+            //- Time of the switch (-1 before)
+            scalar switchTime() const { return switched_ ? tSwitch_ : -1; }
+
+            //- Profile speed at the switch
+            scalar hdotM() const { return hdotM_; }
+
+            //- dF/dhdot of the last force-mode decision
+            scalar sensitivity() const { return sensitivityUsed_; }
+
+            //- dF/dt at fixed speed, latest estimate
+            scalar drift() const { return drift_; }
+
+
+        // Control
+
+            //- The profile's closing speed at gap h
+            scalar profileSpeed(const scalar h) const;
+
+            //- Start at time t with gap h (velocity mode)
+            void start(const scalar t, const scalar h);
+
+            //- Largest time step from t, given the step dt the solver wants:
+            //  lands on the predicted switch, on period ends and on the end
+            //  of the run
+            scalar limitDeltaT(const scalar t, const scalar dt) const;
+
+            //- After an accepted time step ending at t, of size dt, at gap h
+            //  with compression force F: record it, switch if F reached
+            //  maxForce, choose the speed of the next step
+            void update
+            (
+                const scalar t,
+                const scalar dt,
+                const scalar h,
+                const scalar F
+            );
+
+            //- True once the run is endAfterSwitch past the switch
+            bool finished(const scalar t) const;
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //

@@ -1,0 +1,313 @@
+// smcFoam fields. Order matters: the boundary conditions and the viscosity
+// model look up moldSpeed, T, mu and kappa from the registry.
+
+#include "createRDeltaT.H"
+
+if (LTS)
+{
+    FatalErrorInFunction
+        << "smcFoam does not support local time stepping (localEuler):"
+        << " the press is a transient process with a moving mold."
+        << exit(FatalError);
+}
+
+// Closing speed of the top mold, read by powerLawSlip (moving true)
+uniformDimensionedScalarField moldSpeed
+(
+    IOobject
+    (
+        "moldSpeed",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    dimensionedScalar(dimVelocity, Zero)
+);
+
+Info<< "Reading field p_rgh\n" << endl;
+volScalarField p_rgh
+(
+    IOobject
+    (
+        "p_rgh",
+        runTime.timeName(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh
+);
+
+Info<< "Reading field U\n" << endl;
+volVectorField U
+(
+    IOobject
+    (
+        "U",
+        runTime.timeName(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh
+);
+
+#include "createPhi.H"
+
+// Read before the mixture: the crossWLF viscosity of the SMC needs it
+Info<< "Reading field T\n" << endl;
+volScalarField T
+(
+    IOobject
+    (
+        "T",
+        runTime.timeName(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh
+);
+
+
+Info<< "Reading transportProperties\n" << endl;
+immiscibleIncompressibleTwoPhaseMixture mixture(U, phi);
+
+volScalarField& alpha1(mixture.alpha1());
+volScalarField& alpha2(mixture.alpha2());
+
+const dimensionedScalar& rho1 = mixture.rho1();
+const dimensionedScalar& rho2 = mixture.rho2();
+
+if (mag(rho1.value() - rho2.value()) < SMALL*rho1.value())
+{
+    FatalErrorInFunction
+        << "The two phases must differ in density (the SMC flux is"
+        << " recovered from the mass flux)"
+        << exit(FatalError);
+}
+
+// Need to store rho for ddt(rho, U)
+volScalarField rho
+(
+    IOobject
+    (
+        "rho",
+        runTime.timeName(),
+        mesh,
+        IOobject::READ_IF_PRESENT
+    ),
+    alpha1*rho1 + alpha2*rho2
+);
+rho.oldTime();
+
+// Mixture dynamic viscosity of the momentum equation, registered as mu:
+// powerLawSlip takes its face value (the one fvm::laplacian(mu, U) uses)
+volScalarField mu
+(
+    IOobject
+    (
+        "mu",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::AUTO_WRITE
+    ),
+    mesh,
+    dimensionedScalar(dimDynamicViscosity, Zero)
+);
+// (assigned, not constructed from mixture.mu(): that temporary is also
+// called mu and would take the name in the registry)
+mu = mixture.mu();
+
+// Mass flux
+surfaceScalarField rhoPhi
+(
+    IOobject
+    (
+        "rhoPhi",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    fvc::interpolate(rho)*phi
+);
+
+
+// Thermal properties of the phases: constant/thermalProperties
+Info<< "Reading thermalProperties\n" << endl;
+IOdictionary thermalProperties
+(
+    IOobject
+    (
+        "thermalProperties",
+        runTime.constant(),
+        mesh,
+        IOobject::MUST_READ_IF_MODIFIED,
+        IOobject::NO_WRITE
+    )
+);
+
+const dimensionSet dimConductivity(dimPower/dimLength/dimTemperature);
+
+const dimensionedScalar Cp1
+(
+    "Cp", dimSpecificHeatCapacity,
+    thermalProperties.subDict(mixture.phase1Name())
+);
+const dimensionedScalar Cp2
+(
+    "Cp", dimSpecificHeatCapacity,
+    thermalProperties.subDict(mixture.phase2Name())
+);
+const dimensionedScalar kappa1
+(
+    "kappa", dimConductivity,
+    thermalProperties.subDict(mixture.phase1Name())
+);
+const dimensionedScalar kappa2
+(
+    "kappa", dimConductivity,
+    thermalProperties.subDict(mixture.phase2Name())
+);
+const dimensionedScalar rhoCp1("rhoCp1", rho1*Cp1);
+const dimensionedScalar rhoCp2("rhoCp2", rho2*Cp2);
+
+// Volumetric heat capacity of the mixture, rho Cp = sum alpha_i rho_i Cp_i
+volScalarField rhoCp
+(
+    IOobject
+    (
+        "rhoCp",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    min(max(alpha1, scalar(0)), scalar(1))*(rhoCp1 - rhoCp2) + rhoCp2
+);
+rhoCp.oldTime();
+
+// Conductivity of the mixture, registered as kappa (moldHeatFlux reads it)
+volScalarField kappa
+(
+    IOobject
+    (
+        "kappa",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    min(max(alpha1, scalar(0)), scalar(1))*(kappa1 - kappa2) + kappa2
+);
+
+// SMC volume flux of the time step (from rhoPhi, see updateProperties.H)
+surfaceScalarField alphaPhiStep
+(
+    IOobject
+    (
+        "alphaPhiStep",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    fvc::interpolate(alpha1)*phi
+);
+
+// Heat-capacity flux of the energy equation
+surfaceScalarField rhoCpPhi
+(
+    IOobject
+    (
+        "rhoCpPhi",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    fvc::interpolate(rhoCp)*phi
+);
+
+
+#include "readGravitationalAcceleration.H"
+#include "readhRef.H"
+#include "gh.H"
+
+
+volScalarField p
+(
+    IOobject
+    (
+        "p",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::AUTO_WRITE
+    ),
+    p_rgh + rho*gh
+);
+
+label pRefCell = 0;
+scalar pRefValue = 0.0;
+setRefCell
+(
+    p,
+    p_rgh,
+    pimple.dict(),
+    pRefCell,
+    pRefValue
+);
+
+if (p_rgh.needReference())
+{
+    p += dimensionedScalar
+    (
+        "p",
+        p.dimensions(),
+        pRefValue - getRefCellValue(p, pRefCell)
+    );
+    p_rgh = p - rho*gh;
+}
+
+mesh.setFluxRequired(p_rgh.name());
+mesh.setFluxRequired(alpha1.name());
+
+// Face velocity of the moving mesh (the mesh always moves)
+Info<< "Constructing face velocity Uf\n" << endl;
+surfaceVectorField Uf
+(
+    IOobject
+    (
+        "Uf",
+        runTime.timeName(),
+        mesh,
+        IOobject::READ_IF_PRESENT,
+        IOobject::AUTO_WRITE
+    ),
+    fvc::interpolate(U)
+);
+
+// 1/A of the momentum equation, kept for correctPhi after the mesh motion
+tmp<volScalarField> rAU
+(
+    new volScalarField
+    (
+        IOobject
+        (
+            "rAU",
+            runTime.timeName(),
+            mesh,
+            IOobject::READ_IF_PRESENT,
+            IOobject::NO_WRITE
+        ),
+        mesh,
+        dimensionedScalar("rAU", dimTime/dimDensity, 1)
+    )
+);
+
+#include "createMRF.H"
+#include "createFvOptions.H"

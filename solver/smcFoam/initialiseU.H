@@ -1,0 +1,58 @@
+// Start from the potential flow of the mold motion instead of rest.
+//
+// A charge at rest (U = 0 in 0/U) that the mold starts to squeeze at hdot
+// would see an impulsive start (an inertial pressure ~ rho u X/deltaT in the
+// first step) and, for a creeping flow, a badly conditioned first
+// pressure-velocity iteration (it diverged on 16 cells through the gap). The
+// frictionless squeeze of a plug, u = -hdot x/h, w = hdot z/h, is itself a
+// potential flow, so the potential flow of the mold motion (CorrectPhi of
+// the boundary fluxes, as potentialFoam) is a close initial field.
+// PIMPLE entry initialisePotentialFlow (default yes); only when U is zero.
+if
+(
+    pimple.dict().lookupOrDefault("initialisePotentialFlow", true)
+ && gMax(mag(U.primitiveField())()) == 0
+)
+{
+    Info<< "Initialising U with the potential flow of the mold motion"
+        << " (hdot = " << press.speed() << ")" << endl;
+
+    moldSpeed.value() = press.speed();
+    U.correctBoundaryConditions();
+
+    phi = fvc::flux(U);
+    {
+        surfaceScalarField::Boundary& phibf = phi.boundaryFieldRef();
+        forAll(phibf, patchi)
+        {
+            if (!phibf[patchi].coupled())
+            {
+                phibf[patchi] =
+                    U.boundaryField()[patchi]
+                  & mesh.Sf().boundaryField()[patchi];
+            }
+        }
+    }
+
+    CorrectPhi
+    (
+        U,
+        phi,
+        p_rgh,
+        dimensionedScalar("rAUf", dimTime/rho.dimensions(), 1),
+        geometricZeroField(),
+        pimple
+    );
+
+    U = fvc::reconstruct(phi);
+    U.correctBoundaryConditions();
+
+    Uf = fvc::interpolate(U);
+    {
+        const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
+        Uf += nf*(phi/mesh.magSf() - (nf & Uf));
+    }
+
+    mixture.correct();
+    mu = mixture.mu();
+}

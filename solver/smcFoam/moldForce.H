@@ -1,0 +1,27 @@
+// Compression force on a mold patch, scaled to the tool width:
+// widthScale sum_faces ((p I - tau).Sf).e_z, tau = 2 mu symm(grad(U)),
+// > 0 when the charge pushes the top mold up.
+
+namespace Foam
+{
+
+inline scalar moldForce
+(
+    const volScalarField& p,
+    const volScalarField& mu,
+    const volTensorField& gradU,
+    const label patchi,
+    const scalar widthScale
+)
+{
+    const vectorField& Sf = p.mesh().Sf().boundaryField()[patchi];
+    const symmTensorField tau
+    (
+        2*mu.boundaryField()[patchi]*symm(gradU.boundaryField()[patchi])
+    );
+    const vectorField force(p.boundaryField()[patchi]*Sf - (tau & Sf));
+
+    return widthScale*gSum(force.component(vector::Z)());
+}
+
+} // End namespace Foam

@@ -1,0 +1,175 @@
+{
+    rAU.ref() = 1.0/UEqn.A();
+
+    // SIMPLEC ("consistent yes" in PIMPLE): the pressure equation with
+    // rAtU = 1/(A - H1) instead of 1/A. The SMC is a creeping flow,
+    // mu deltaT/(rho delta^2) ~ 1e5, in a thin gap: there the velocity
+    // responds to pressure mostly by plug modes (uniform through the gap),
+    // which the strong viscous coupling across the gap does not resist, and
+    // 1/A underestimates that response by about (delta_x/delta_z)^2. The
+    // full SIMPLEC (consistentCoupling all, as pimpleFoam) overestimates it
+    // (rAtU ~ deltaT/rho): the outer iterations then converge slowly or
+    // diverge unless rAtU is capped by a mesh-dependent ratio.
+    // consistentCoupling gap (default) removes from A only the coupling
+    // across the faces normal to the gap (weight (n.e_z)^2 per face), so
+    // rAtU ~ 1/(A without the across-gap viscous terms): the right response
+    // of the plug modes on any cell aspect ratio, and rAtU ~ rAU in the air.
+    // rAtU is bounded by maxRAtURatio rAU (default 1000; pimpleFoam: 10).
+    tmp<volScalarField> rAtU(rAU());
+
+    if (pimple.consistent())
+    {
+        const dictionary& pimpleDict = pimple.dict();
+        const word coupling
+        (
+            pimpleDict.lookupOrDefault<word>("consistentCoupling", "gap")
+        );
+        const scalar maxRatio =
+            pimpleDict.lookupOrDefault<scalar>
+            (
+                "maxRAtURatio",
+                coupling == "all" ? 10 : 1000
+            );
+
+        tmp<volScalarField> tH1;
+        if (coupling == "all")
+        {
+            tH1 = UEqn.H1();
+        }
+        else if (coupling == "gap")
+        {
+            // H1 over the faces normal to the gap only (lduMatrix::H1 with
+            // a face weight): the owner's row holds upper, the neighbour's
+            // lower
+            tH1 = volScalarField::New
+            (
+                "H1gap",
+                mesh,
+                dimensionedScalar(UEqn.A()().dimensions(), Zero),
+                extrapolatedCalculatedFvPatchScalarField::typeName
+            );
+            scalarField& H1 = tH1.ref().primitiveFieldRef();
+
+            const labelUList& own = mesh.owner();
+            const labelUList& nei = mesh.neighbour();
+            const scalarField& upper = UEqn.upper();
+            const scalarField& lower =
+                UEqn.hasLower() ? UEqn.lower() : UEqn.upper();
+            const vectorField& Sf = mesh.Sf().primitiveField();
+            const scalarField& magSf = mesh.magSf().primitiveField();
+
+            forAll(own, facei)
+            {
+                const scalar w = sqr(Sf[facei].z()/magSf[facei]);
+                H1[own[facei]] -= w*upper[facei];
+                H1[nei[facei]] -= w*lower[facei];
+            }
+            H1 /= mesh.V().field();
+            tH1.ref().correctBoundaryConditions();
+        }
+        else
+        {
+            FatalIOErrorInFunction(pimpleDict)
+                << "consistentCoupling " << coupling
+                << ": expected gap or all" << exit(FatalIOError);
+        }
+
+        rAtU = 1.0/max(1.0/rAU() - tH1, 1.0/(maxRatio*rAU()));
+    }
+
+    surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU()));
+    surfaceScalarField rAtUf("rAtUf", fvc::interpolate(rAtU()));
+
+    volVectorField HbyA(constrainHbyA(rAU()*UEqn.H(), U, p_rgh));
+    surfaceScalarField phiHbyA
+    (
+        "phiHbyA",
+        fvc::flux(HbyA)
+      + MRF.zeroFilter(fvc::interpolate(rho*rAU())*fvc::ddtCorr(U, Uf))
+    );
+    MRF.makeRelative(phiHbyA);
+
+    if (pimple.consistent())
+    {
+        // As pimpleFoam, but with the cell gradient reconstructed from the
+        // face gradient (not fvc::grad): U = HbyA - rAU reconstruct(snGrad p)
+        // at convergence then, the fixed point of PISO, whatever rAtU/rAU.
+        // (fvc::grad differs from it where p jumps, at the flow front, and
+        // the difference, multiplied by rAtU - rAU, shifts the solution.)
+        const surfaceScalarField snGradpMagSf
+        (
+            fvc::snGrad(p_rgh)*mesh.magSf()
+        );
+        phiHbyA += (rAtUf - rAUf)*snGradpMagSf;
+        HbyA -= (rAU() - rAtU())*fvc::reconstruct(snGradpMagSf);
+    }
+
+    if (p_rgh.needReference())
+    {
+        fvc::makeRelative(phiHbyA, U);
+        adjustPhi(phiHbyA, U, p_rgh);
+        fvc::makeAbsolute(phiHbyA, U);
+    }
+
+    surfaceScalarField phig
+    (
+        (
+            mixture.surfaceTensionForce()
+          - ghf*fvc::snGrad(rho)
+        )*rAtUf*mesh.magSf()
+    );
+
+    phiHbyA += phig;
+
+    // Update the pressure BCs to ensure flux consistency
+    constrainPressure(p_rgh, U, phiHbyA, rAtUf, MRF);
+
+    while (pimple.correctNonOrthogonal())
+    {
+        fvScalarMatrix p_rghEqn
+        (
+            fvm::laplacian(rAtUf, p_rgh) == fvc::div(phiHbyA)
+        );
+
+        p_rghEqn.setReference(pRefCell, getRefCellValue(p_rgh, pRefCell));
+
+        p_rghEqn.solve(mesh.solver(p_rgh.select(pimple.finalInnerIter())));
+
+        if (pimple.finalNonOrthogonalIter())
+        {
+            phi = phiHbyA - p_rghEqn.flux();
+
+            p_rgh.relax();
+
+            U = HbyA + rAtU()*fvc::reconstruct((phig - p_rghEqn.flux())/rAtUf);
+            U.correctBoundaryConditions();
+            fvOptions.correct(U);
+        }
+    }
+
+    #include "continuityErrs.H"
+
+    // Correct Uf for the moving mesh (fvc::correctUf without the
+    // mesh.dynamic() test: the mesh is a plain fvMesh moved by moveMold.H)
+    {
+        Uf = fvc::interpolate(U);
+        const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
+        Uf += nf*(phi/mesh.magSf() - (nf & Uf));
+    }
+
+    // Make the fluxes relative to the mesh motion
+    fvc::makeRelative(phi, U);
+
+    p == p_rgh + rho*gh;
+
+    if (p_rgh.needReference())
+    {
+        p += dimensionedScalar
+        (
+            "p",
+            p.dimensions(),
+            pRefValue - getRefCellValue(p, pRefCell)
+        );
+        p_rgh = p - rho*gh;
+    }
+}

@@ -1,0 +1,85 @@
+// Press force, mold pressures and SMC masses at the end of the time step;
+// the controller decides the closing speed of the next step.
+//
+// F = widthScale sum_topMold ((p I - tau).Sf).e_z, tau = 2 mu symm(grad(U)):
+// the push of the charge on the top mold, > 0 in compression.
+// Mold pressure at a sensor = -sigma_zz = p - tau_zz on the bottom mold,
+// 0 on faces with alpha_f < 0.5.
+{
+    const volTensorField gradU(fvc::grad(U));
+
+    const scalar F =
+        moldForce(p, mu, gradU, topPatchi, press.widthScale());
+
+    scalarList sensorP(sensorFaces.size(), Zero);
+    {
+        const scalarField& pb = p.boundaryField()[bottomPatchi];
+        const scalarField& mub = mu.boundaryField()[bottomPatchi];
+        const tensorField& gradUb = gradU.boundaryField()[bottomPatchi];
+        const scalarField& alphab = alpha1.boundaryField()[bottomPatchi];
+
+        forAll(sensorFaces, s)
+        {
+            scalar sum = 0;
+            label n = 0;
+            for (const label facei : sensorFaces[s])
+            {
+                if (alphab[facei] >= 0.5)
+                {
+                    sum += pb[facei] - 2*mub[facei]*gradUb[facei].zz();
+                }
+                ++n;
+            }
+            reduce(sum, sumOp<scalar>());
+            reduce(n, sumOp<label>());
+            sensorP[s] = n > 0 ? sum/n : 0;
+        }
+    }
+
+    const scalar smcMass =
+        press.widthScale()*rho1.value()
+       *gSum(alpha1.primitiveField()*mesh.V().field());
+
+    smcOut +=
+        press.widthScale()*rho1.value()
+       *gSum(alphaPhiStep.boundaryField()[ventPatchi])
+       *runTime.deltaTValue();
+
+    const word mode = press.mode();
+
+    Info<< "Press: t = " << runTime.value()
+        << ", h = " << h
+        << ", hdot = " << hdot
+        << ", F = " << F
+        << ", mode = " << mode
+        << ", smcMass = " << smcMass
+        << ", smcOut = " << smcOut << endl;
+
+    if (pressFilePtr.valid())
+    {
+        OFstream& os = pressFilePtr();
+        os  << runTime.value() << ' ' << h << ' ' << hdot << ' ' << F
+            << ' ' << mode << ' ' << smcMass << ' ' << smcOut;
+        for (const scalar ps : sensorP)
+        {
+            os  << ' ' << ps;
+        }
+        os  << endl;
+    }
+
+    press.update(runTime.value(), runTime.deltaTValue(), h, F);
+
+    if (press.switched() && press.speed() != hdot)
+    {
+        Info<< "Press: next control period hdot = " << press.speed()
+            << " (dF/dhdot " << press.sensitivity()
+            << ", dF/dt " << press.drift() << ")" << endl;
+    }
+
+    if (press.finished(runTime.value()))
+    {
+        Info<< "Press: end, " << runTime.value() - press.switchTime()
+            << " s after the switch" << endl;
+        runTime.writeAndEnd();
+    }
+}

@@ -1,0 +1,3 @@
+// Phase densities on the faces (included by VoF/alphaEqn.H)
+const dimensionedScalar& rho1f(rho1);
+const dimensionedScalar& rho2f(rho2);

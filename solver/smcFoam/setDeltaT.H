@@ -1,0 +1,30 @@
+// Time step: the Courant limits of VoF/setDeltaT.H act on dtFree, the step
+// the solver would take without the press; the press then cuts it to land on
+// the switch, the control-period ends and the end of the run (without
+// Time's write-time adjustment, which may lengthen a step).
+if (adjustTimeStep)
+{
+    const scalar maxDeltaTFact =
+        min(maxCo/(CoNum + SMALL), maxAlphaCo/(alphaCoNum + SMALL));
+
+    // Courant numbers of the last (actual) step relative to dtFree
+    const scalar fact = maxDeltaTFact*runTime.deltaTValue()/dtFree;
+    const scalar deltaTFact = min(min(fact, 1.0 + 0.1*fact), 1.2);
+
+    dtFree = min(deltaTFact*dtFree, maxDeltaT);
+
+    // write-time adjustment of dtFree by Time (adjustableRunTime)
+    runTime.setDeltaT(dtFree);
+}
+else
+{
+    runTime.setDeltaT(dtFree, false);
+}
+
+runTime.setDeltaT
+(
+    press.limitDeltaT(runTime.value(), runTime.deltaTValue()),
+    false
+);
+
+Info<< "deltaT = " <<  runTime.deltaTValue() << endl;

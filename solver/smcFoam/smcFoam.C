@@ -1,0 +1,171 @@
+/*---------------------------------------------------------------------------*\
+    foamsmc: compression molding of Sheet Molding Compound (smcFoam).
+    Built on OpenFOAM v1912; GPL-3.0-or-later like OpenFOAM.
+-------------------------------------------------------------------------------
+Application
+    smcFoam
+
+Description
+    Compression molding of SMC (Meyer et al. 2022, physics notes 4): two
+    incompressible phases smc/air (VOF, interFoam's alpha equation), laminar,
+    the SMC with the crossWLF viscosity, no gravity and no surface tension
+    needed (g and sigma are read and may be 0), the energy equation
+    rho Cp (dT/dt + U.grad(T)) = div(kappa grad(T)).
+
+    The gap closes uniformly: every time step all mesh points are scaled in
+    z about the bottom mold (z = 0), z_new = z_old h_new/h_old, at the
+    closing speed the press controller (pressController, mirroring
+    foamsmc/press.py) chose; the fluxes are made relative to the mesh motion
+    as in interFoam (with correctPhi after the motion). The molds carry
+    powerLawSlip (friction) and moldHeatFlux (gap conductance) conditions.
+
+    Every time step: the press force on the top mold, the mold pressure at
+    the sensors, the SMC mass in the domain and the SMC mass that left
+    through the vent go to postProcessing/press.dat and the log.
+
+    Case layout and dictionaries: docs/foam_case_contract.md.
+
+\*---------------------------------------------------------------------------*/
+
+#include "fvCFD.H"
+#include "CMULES.H"
+#include "EulerDdtScheme.H"
+#include "localEulerDdtScheme.H"
+#include "CrankNicolsonDdtScheme.H"
+#include "subCycle.H"
+#include "immiscibleIncompressibleTwoPhaseMixture.H"
+#include "pimpleControl.H"
+#include "fvOptions.H"
+#include "CorrectPhi.H"
+#include "uniformDimensionedFields.H"
+#include "OFstream.H"
+#include "pressController.H"
+#include "pressPimpleControl.H"
+#include "moldForce.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+int main(int argc, char *argv[])
+{
+    argList::addNote
+    (
+        "Compression molding of Sheet Molding Compound: two-phase (smc/air)"
+        " VOF flow in a closing mold with a virtual press, power-law mold"
+        " friction and heat exchange with the mold."
+    );
+
+    #include "postProcess.H"
+
+    #include "addCheckCaseOptions.H"
+    #include "setRootCaseLists.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+    #include "initContinuityErrs.H"
+    pressPimpleControl pimple(mesh);
+    #include "createTimeControls.H"
+
+    bool correctPhi
+    (
+        pimple.dict().lookupOrDefault("correctPhi", true)
+    );
+
+    // The explicit part div(mu dev2(T(grad(U)))) of the viscous stress
+    bool viscousTranspose
+    (
+        pimple.dict().lookupOrDefault("viscousTranspose", true)
+    );
+
+    bool checkMeshCourantNo
+    (
+        pimple.dict().lookupOrDefault("checkMeshCourantNo", false)
+    );
+
+    #include "createFields.H"
+    #include "createAlphaFluxes.H"
+    #include "createPress.H"
+    #include "initialiseU.H"
+
+    #include "CourantNo.H"
+    #include "setInitialDeltaT.H"
+
+    // The step the solver would take without the press's cuts
+    scalar dtFree = runTime.deltaTValue();
+
+    // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+    Info<< "\nStarting time loop\n" << endl;
+
+    while (runTime.run())
+    {
+        #include "readTimeControls.H"
+
+        correctPhi = pimple.dict().lookupOrDefault("correctPhi", correctPhi);
+        viscousTranspose =
+            pimple.dict().lookupOrDefault("viscousTranspose", true);
+        checkMeshCourantNo =
+            pimple.dict().lookupOrDefault
+            (
+                "checkMeshCourantNo",
+                checkMeshCourantNo
+            );
+
+        #include "CourantNo.H"
+        #include "alphaCourantNo.H"
+        #include "setDeltaT.H"
+
+        ++runTime;
+
+        Info<< "Time = " << runTime.timeName() << nl << endl;
+
+        #include "moveMold.H"
+
+        // --- Pressure-velocity PIMPLE corrector loop
+        while (pimple.loop())
+        {
+            #include "alphaControls.H"
+            #include "alphaEqnSubCycle.H"
+
+            mixture.correct();
+
+            #include "updateProperties.H"
+
+            if (pimple.frozenFlow())
+            {
+                continue;
+            }
+
+            #include "UEqn.H"
+
+            // --- Pressure corrector loop
+            while (pimple.correct())
+            {
+                #include "pEqn.H"
+            }
+
+            #include "TEqn.H"
+
+            // force of this outer iteration (convergence test, see
+            // pressPimpleControl)
+            pimple.storeForce
+            (
+                moldForce
+                (
+                    p, mu, fvc::grad(U)(), topPatchi, press.widthScale()
+                )
+            );
+        }
+
+        #include "pressForce.H"
+
+        runTime.write();
+
+        runTime.printExecutionTime(Info);
+    }
+
+    Info<< "End\n" << endl;
+
+    return 0;
+}
+
+
+// ************************************************************************* //
