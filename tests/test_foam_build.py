@@ -88,8 +88,9 @@ def test_dictionaries_hold_the_case_in_si(case, built):
 
     ctl = parsed(built, "system/controlDict")
     assert ctl["application"] == "smcFoam" and ctl["endTime"] == case.output.max_time == 60
-    assert (ctl["deltaT"], ctl["maxDeltaT"], ctl["writeInterval"], ctl["maxCo"]) == \
+    assert (ctl["deltaT"], ctl["maxDeltaT"], ctl["writeInterval"], ctl["maxAlphaCo"]) == \
         pytest.approx((1e-4, 1e-3, 0.1, 0.5))
+    assert ctl["maxCo"] == 5          # the flow Courant number is limited by the air at the vent
     assert str(ctl["adjustTimeStep"]) == "yes"
     assert parsed(built, "system/decomposeParDict")["numberOfSubdomains"] == 1
 

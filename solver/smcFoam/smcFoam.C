@@ -75,6 +75,12 @@ int main(int argc, char *argv[])
         pimple.dict().lookupOrDefault("viscousTranspose", true)
     );
 
+    // Boundary viscosity from the wall cell (see updateProperties.H)
+    bool wallViscosityFromCell
+    (
+        pimple.dict().lookupOrDefault<word>("wallViscosity", "cell") == "cell"
+    );
+
     bool checkMeshCourantNo
     (
         pimple.dict().lookupOrDefault("checkMeshCourantNo", false)
@@ -102,6 +108,9 @@ int main(int argc, char *argv[])
         correctPhi = pimple.dict().lookupOrDefault("correctPhi", correctPhi);
         viscousTranspose =
             pimple.dict().lookupOrDefault("viscousTranspose", true);
+        wallViscosityFromCell =
+            pimple.dict().lookupOrDefault<word>("wallViscosity", "cell")
+         == "cell";
         checkMeshCourantNo =
             pimple.dict().lookupOrDefault
             (
