@@ -21,18 +21,7 @@ if
     U.correctBoundaryConditions();
 
     phi = fvc::flux(U);
-    {
-        surfaceScalarField::Boundary& phibf = phi.boundaryFieldRef();
-        forAll(phibf, patchi)
-        {
-            if (!phibf[patchi].coupled())
-            {
-                phibf[patchi] =
-                    U.boundaryField()[patchi]
-                  & mesh.Sf().boundaryField()[patchi];
-            }
-        }
-    }
+    #include "boundaryFlux.H"
 
     CorrectPhi
     (

@@ -34,16 +34,7 @@
         phi = mesh.Sf() & Uf;
 
         U.correctBoundaryConditions();
-        surfaceScalarField::Boundary& phibf = phi.boundaryFieldRef();
-        forAll(phibf, patchi)
-        {
-            if (!phibf[patchi].coupled())
-            {
-                phibf[patchi] =
-                    U.boundaryField()[patchi]
-                  & mesh.Sf().boundaryField()[patchi];
-            }
-        }
+        #include "boundaryFlux.H"
 
         #include "correctPhi.H"
 
