@@ -352,3 +352,15 @@ setup_openfoam() {
     openfoam_lninclude "${FOAMSMC_OF_LNINCLUDE[@]}"
     say "OpenFOAM $WM_PROJECT_VERSION ready: WM_PROJECT_DIR=${WM_PROJECT_DIR#"$FOAMSMC_ROOT"/}, solvers -> build/bin, libraries -> build/lib"
 }
+
+# smcFoam and libsmc (solver/Allwmake) into build/bin and build/lib; wmake rebuilds only what
+# changed (0.4 s when nothing did, about 2 min from clean). Needs setup_openfoam first.
+setup_solver() {
+    if [ -x "$FOAM_USER_APPBIN/smcFoam" ] && [ -f "$FOAM_USER_LIBBIN/libsmc.so" ]; then
+        say "smcFoam: checking the build (solver/Allwmake)"
+    else
+        say "building smcFoam and libsmc (solver/Allwmake, about 2 minutes)"
+    fi
+    _foamsmc_of_logged smcFoam-build.log "$FOAMSMC_ROOT/solver/Allwmake" -s
+    say "smcFoam ready: ${FOAM_USER_APPBIN#"$FOAMSMC_ROOT"/}/smcFoam"
+}

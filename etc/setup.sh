@@ -30,8 +30,10 @@ setup_python() {
     export MPLBACKEND=Agg
 }
 
-# OpenFOAM: Debian's v1912 with headers and wmake from its source package (etc/openfoam.sh).
+# OpenFOAM: Debian's v1912 with headers and wmake from its source package, then smcFoam
+# (etc/openfoam.sh).
 setup_foam() {
     source "$FOAMSMC_ROOT/etc/openfoam.sh"
     setup_openfoam
+    setup_solver
 }

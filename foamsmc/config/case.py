@@ -135,6 +135,8 @@ class Foam(Strict):
     max_courant: float = pydantic.Field(default=0.5, gt=0, le=1)
     delta_t: Q("time", gt=0) = 1e-4                        # initial step
     max_delta_t: Q("time", gt=0) = 1e-3
+    outer_correctors: int = pydantic.Field(default=60, ge=1)  # PIMPLE cap per time step
+    force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # estimated error of F
     write_interval: Q("time", gt=0) = 0.1
     processors: int = pydantic.Field(default=1, ge=1)
     vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)

@@ -234,6 +234,7 @@ def render(case: Case) -> dict[str, str]:
         "endTime": num(case.output.max_time), "deltaT": num(f.delta_t),
         "writeInterval": num(f.write_interval), "maxCo": num(f.max_courant),
         "maxDeltaT": num(f.max_delta_t),
+        "nOuter": str(f.outer_correctors), "forceTolerance": num(f.force_tolerance),
         "boxMin": vec([-c for c in margin]),
         "boxMax": vec((g.stack_length, margin[1], 2 * margin[2])),
         "n": str(f.processors),

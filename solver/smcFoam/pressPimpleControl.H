@@ -9,17 +9,22 @@ Description
     pimpleControl whose outer (PIMPLE) iterations can also stop when the
     press force has converged: PIMPLE entry forceTolerance (default 0: off)
     ends the outer loop (after one final iteration, as residualControl does)
-    once |F_k - F_k-1| <= forceTolerance |F_k| between outer iterations k-1
-    and k, together with the residualControl criteria if any are given.
+    once the relative force change |F_k - F_k-1|/|F_k| stayed below
+    forceTolerance over the last forceWindow (default 5) outer iterations,
+    together with the residualControl criteria if any are given.
 
     Why: the SMC is a creeping flow (mu deltaT/(rho delta^2) ~ 1e5), for
     which the segregated pressure-velocity coupling converges only over
-    outer iterations, at a rate of about 0.5 to 0.8 per iteration, and the
-    initial residuals are a poor measure of that (they are small in the first
-    iteration of a step and jump in the second); the force is the quantity
-    the press controller acts on.
-
-    Also: minOuterCorrectors (default 2) iterations at least.
+    outer iterations, and the initial residuals are a poor measure of that
+    (they are small in the first iteration of a step and jump in the
+    second); the force is the quantity the press controller acts on. The
+    force converges as a slowly damped oscillation (period ~20 outer
+    iterations on the 2D strip): a test on the last change alone stops at
+    its turning points, where the change passes through zero while the
+    force is still off by the amplitude. Over a window of W iterations
+    near a turning point the change reaches about 2 pi W/(4 P) of the
+    amplitude (P the period), so the window bounds the amplitude by about
+    4 forceTolerance for W = 5, P = 20.
 
 \*---------------------------------------------------------------------------*/
 
@@ -42,12 +47,18 @@ class pressPimpleControl
         //- Relative tolerance on the force change between outer iterations
         scalar forceTolerance_;
 
-        //- Least number of outer iterations before the force test
-        label minOuterCorrectors_;
+        //- Number of outer iterations the force change must stay small
+        label forceWindow_;
 
-        //- Force of the last and the previous outer iteration
+        //- Force of the last outer iteration
         scalar F_;
-        scalar F0_;
+
+        //- Force change of the last outer iteration
+        scalar dF_;
+
+        //- Outer iterations since the force change last exceeded the
+        //  tolerance
+        label nSmall_;
 
         //- Number of forces stored in this time step
         label nF_;
@@ -64,9 +75,10 @@ public:
         :
             pimpleControl(mesh),
             forceTolerance_(0),
-            minOuterCorrectors_(2),
+            forceWindow_(5),
             F_(0),
-            F0_(0),
+            dF_(0),
+            nSmall_(0),
             nF_(0),
             timeIndex_(-1)
         {
@@ -85,8 +97,8 @@ public:
             const dictionary pimpleDict(dict());
             forceTolerance_ =
                 pimpleDict.lookupOrDefault<scalar>("forceTolerance", 0);
-            minOuterCorrectors_ =
-                pimpleDict.lookupOrDefault<label>("minOuterCorrectors", 2);
+            forceWindow_ =
+                max(pimpleDict.lookupOrDefault<label>("forceWindow", 5), 1);
             return true;
         }
 
@@ -99,15 +111,31 @@ public:
                 timeIndex_ = ti;
                 nF_ = 0;
             }
-            F0_ = F_;
+            dF_ = F - F_;
             F_ = F;
             ++nF_;
+            nSmall_ =
+                (nF_ >= 2 && forceChange() <= forceTolerance_)
+              ? nSmall_ + 1
+              : 0;
+        }
+
+        //- Force of the last outer iteration
+        scalar force() const
+        {
+            return F_;
         }
 
         //- Relative force change of the last outer iteration
         scalar forceChange() const
         {
-            return nF_ >= 2 ? mag(F_ - F0_)/max(mag(F_), VSMALL) : GREAT;
+            return nF_ >= 2 ? mag(dF_)/max(mag(F_), VSMALL) : GREAT;
+        }
+
+        //- Number of outer iterations the force change has stayed small
+        label forceSmallIterations() const
+        {
+            return nSmall_;
         }
 
         virtual bool criteriaSatisfied()
@@ -124,9 +152,8 @@ public:
             }
 
             const bool forceConverged =
-                nF_ >= minOuterCorrectors_
-             && mesh_.time().timeIndex() == timeIndex_
-             && forceChange() <= forceTolerance_;
+                mesh_.time().timeIndex() == timeIndex_
+             && nSmall_ >= forceWindow_;
 
             if (!forceConverged)
             {

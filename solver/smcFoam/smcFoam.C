@@ -81,6 +81,13 @@ int main(int argc, char *argv[])
         pimple.dict().lookupOrDefault<word>("wallViscosity", "cell") == "cell"
     );
 
+    // The phase fraction in every outer iteration (interFoam), or only in
+    // the first (see the time loop)
+    bool alphaOuterCorrectors
+    (
+        pimple.dict().lookupOrDefault("alphaOuterCorrectors", true)
+    );
+
     bool checkMeshCourantNo
     (
         pimple.dict().lookupOrDefault("checkMeshCourantNo", false)
@@ -111,6 +118,8 @@ int main(int argc, char *argv[])
         wallViscosityFromCell =
             pimple.dict().lookupOrDefault<word>("wallViscosity", "cell")
          == "cell";
+        alphaOuterCorrectors =
+            pimple.dict().lookupOrDefault("alphaOuterCorrectors", true);
         checkMeshCourantNo =
             pimple.dict().lookupOrDefault
             (
@@ -131,10 +140,19 @@ int main(int argc, char *argv[])
         // --- Pressure-velocity PIMPLE corrector loop
         while (pimple.loop())
         {
-            #include "alphaControls.H"
-            #include "alphaEqnSubCycle.H"
+            // alphaOuterCorrectors no: the phase fraction once per time step,
+            // advected by the flux of the last step. The front position then
+            // stays fixed over the outer iterations, which otherwise trade
+            // it against the front viscosity in slowly damped oscillations.
+            // Conservative all the same: that flux is divergence free
+            // (correctPhi after the mold motion).
+            if (pimple.firstIter() || alphaOuterCorrectors)
+            {
+                #include "alphaControls.H"
+                #include "alphaEqnSubCycle.H"
 
-            mixture.correct();
+                mixture.correct();
+            }
 
             #include "updateProperties.H"
 
@@ -162,6 +180,8 @@ int main(int argc, char *argv[])
                     p, mu, fvc::grad(U)(), topPatchi, press.widthScale()
                 )
             );
+            Info<< "PIMPLE: force " << pimple.force() << " N, change "
+                << pimple.forceChange() << endl;
         }
 
         #include "pressForce.H"
