@@ -1,0 +1,165 @@
+"""smcFoam on a tiny 2D strip (tests/cases/tiny_strip.yaml, 40 x 6 cells, 50 ms of closing at
+1 mm/s): the exact squeeze flows of physics notes 6.2 and 6.3, the case pipeline as a user runs
+it (build-case, DIR/Allrun, post) against the 1D model of the same case, and serial against
+2 ranks. The paste is made Newtonian and isothermal (n = 1 gives eta = D1/2; alpha1 = 0) and,
+for the 1D model, incompressible and fiber-free (smcFoam has neither compaction nor fiber
+stress yet)."""
+
+import csv
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from foamsmc.cli import main
+from foamsmc.config.case import load_case
+from foamsmc.foam import build_case, post_case, run_case
+from foamsmc.foam.post import read_press_dat
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
+NEWTONIAN = ["material.viscosity.n=1", "material.viscosity.alpha1=0"]
+# What the 1D model needs to solve the same problem: a stiff EOS (1e4 bar at 1 % compaction)
+# and no fibers.
+ONED_ALIKE = ["material.compaction.table=stiff",
+              "material.compaction.tables.stiff.hencky_strain=[0, -0.01]",
+              "material.compaction.tables.stiff.pressure=[0, 10000]",
+              "material.fibers.volume_fraction=1e-9"]
+FRICTIONLESS = ["material.friction.lambda=0 Pa s/m"]
+
+needs_smcfoam = pytest.mark.skipif(
+    shutil.which("blockMesh") is None and not Path("/usr/bin/blockMesh").exists(),
+    reason="OpenFOAM is not installed (./Alltest installs it and builds smcFoam)")
+pytestmark = needs_smcfoam
+
+
+def tiny(*overrides):
+    return load_case(CASE, [*NEWTONIAN, *overrides])
+
+
+def eta(case) -> float:
+    """The Newtonian viscosity of the n = 1, alpha1 = 0 card: D1/2 (Pa s)."""
+    return case.material.viscosity.D1 / 2
+
+
+@pytest.fixture(scope="module")
+def friction_run(tmp_path_factory):
+    """The pipeline as a user runs it: build-case, DIR/Allrun, post (with the 1D model)."""
+    d = tmp_path_factory.mktemp("smcfoam") / "friction"
+    overrides = [*NEWTONIAN, *ONED_ALIKE]
+    assert main(["build-case", str(CASE), "-o", str(d),
+                 *[a for o in overrides for a in ("--set", o)]]) == 0
+    proc = subprocess.run([str(d / "Allrun")], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr + (d / "log.smcFoam").read_text()[-3000:]
+    assert main(["post", str(d)]) == 0
+    return d
+
+
+@pytest.fixture(scope="module")
+def frictionless_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("smcfoam") / "frictionless"
+    build_case(tiny(*FRICTIONLESS), d)
+    run_case(d, progress=False)
+    return d
+
+
+def press(d: Path) -> dict[str, np.ndarray]:
+    return read_press_dat(d / "postProcessing" / "press.dat")
+
+
+def rows(path: Path) -> dict[str, np.ndarray]:
+    with path.open() as fh:
+        r = list(csv.DictReader(fh))
+    return {k: np.array([float(x[k]) if x[k] not in ("", "velocity", "force") else np.nan
+                         for x in r]) for k in r[0]}
+
+
+def friction_exact(case, h, hdot, x):
+    """Physics notes 6.3 plus the uniform viscous part 4 eta |hdot|/h of plug flow: mold
+    pressure at x (Pa) and force on the tool (N) at gap h, front X = X0 h0/h."""
+    g, fr = case.geometry, case.material.friction
+    lam, m, v0 = fr.lambda_, fr.m, fr.v0
+    X = g.stack_length * g.stack_height / h
+    rate = abs(hdot) / h
+    pref = 2 * lam / (h * v0 ** (m - 1)) * rate ** m
+    viscous = 4 * eta(case) * rate
+    p = pref * (X ** (m + 1) - np.asarray(x) ** (m + 1)) / (m + 1) + viscous
+    F = g.tool_width * (pref * X ** (m + 2) / (m + 2) + viscous * X)
+    return p, F
+
+
+def test_newtonian_frictionless_squeeze(frictionless_run):
+    """Physics notes 6.2: F = 4 eta |hdot| X W / h with X = X0 h0/h, and the mold pressure
+    4 eta |hdot|/h everywhere under the stack; the SMC mass stays in the domain."""
+    case = load_case(frictionless_run / "case.yaml")
+    g = case.geometry
+    p = press(frictionless_run)
+    h, hdot, F = p["h"], p["hdot"], p["F"]
+    X = g.stack_length * g.stack_height / h
+    exact = 4 * eta(case) * np.abs(hdot) * X * g.tool_width / h
+    errF = np.abs(F / exact - 1)
+    sensors = np.array([p[f"p_{n}"] for n in g.sensors])      # all under the stack
+    errp = np.abs(sensors / (4 * eta(case) * np.abs(hdot) / h) - 1)
+    print(f"\n6.2 smcFoam: force error {errF.max():.2e}, sensor error {errp.max():.2e} "
+          f"over {len(h)} steps to h = {h[-1] * 1e3:.4f} mm")
+    assert len(h) > 20 and h[-1] < g.stack_height - 0.04e-3
+    assert errF.max() < 0.03
+    assert errp.max() < 0.03
+    assert np.abs(p["smcMass"] / p["smcMass"][0] - 1).max() < 1e-6
+    assert np.all(p["mode"] == "velocity") and hdot == pytest.approx(-1e-3)
+
+
+def test_friction_dominated_pressure_profile(friction_run):
+    """Physics notes 6.3 (lambda = 3 MN s/m^3, m = 0.6: the viscous part is 0.3 %): the
+    sensor pressures along the stack within 5 % of the exact profile's peak, the force
+    within 3 %."""
+    case = load_case(friction_run / "case.yaml")
+    p = press(friction_run)
+    x = np.array([s.x for s in case.geometry.sensors.values()])
+    worst_p = worst_F = 0.0
+    for i in range(5, len(p["t"])):                  # after the start-up steps
+        pe, Fe = friction_exact(case, p["h"][i], p["hdot"][i], x)
+        sim = np.array([p[f"p_{n}"][i] for n in case.geometry.sensors])
+        worst_p = max(worst_p, np.abs(sim - pe).max() / pe[0])
+        worst_F = max(worst_F, abs(p["F"][i] / Fe - 1))
+    print(f"\n6.3 smcFoam: profile error {worst_p:.2e} of p(0), force error {worst_F:.2e}")
+    assert worst_p < 0.05
+    assert worst_F < 0.03
+
+
+def test_pipeline_results_match_the_oned_model(friction_run):
+    """post's timeseries.csv (engineers' units) against press.dat and the 1D model of the
+    same case that post ran into results/oned: force and sensors within 3 %."""
+    p = press(friction_run)
+    ts = rows(friction_run / "results" / "timeseries.csv")
+    assert ts["F"] == pytest.approx(p["F"] / 1e3, rel=1e-5)                 # kN
+    assert ts["p_P1"] == pytest.approx(p["p_P1"] / 1e5, rel=1e-5)           # bar
+    oned = rows(friction_run / "results" / "oned" / "timeseries.csv")
+    sel = ts["t"] > 0.005
+    worst = {}
+    for k in ["F", "p_P1", "p_P2", "p_P3", "p_P4"]:
+        ref = np.interp(ts["t"][sel], oned["t"], oned[k])
+        worst[k] = np.abs(ts[k][sel] / ref - 1).max()
+    print("\nsmcFoam against the 1D model: " + ", ".join(f"{k} {v:.2e}" for k, v in worst.items()))
+    assert max(worst.values()) < 0.03
+    for f in ("results.png", "results_vs_oned.png", "summary.txt"):
+        assert (friction_run / "results" / f).is_file()
+    # ParaView: the write times with the fields
+    assert {"U", "p", "T", "alpha.smc"} <= {f.name for f in (friction_run / "0.05").iterdir()}
+
+
+def test_parallel_run_matches_serial(friction_run, tmp_path):
+    """2 ranks (decomposePar, mpirun, reconstructPar) against the serial run of the pipeline
+    test: force and sensor histories within 0.5 %."""
+    d = tmp_path / "parallel"
+    build_case(load_case(friction_run / "case.yaml", ["numerics.foam.processors=2"]), d)
+    assert main(["run", str(d), "--np", "2", "-q"]) == 0
+    a, b = press(friction_run), press(d)
+    assert len(a["t"]) == len(b["t"]) and a["t"] == pytest.approx(b["t"], rel=1e-9)
+    errF = np.abs(b["F"] / a["F"] - 1).max()
+    errp = max(np.abs(b[k] / a[k] - 1).max() for k in a if k.startswith("p_"))
+    print(f"\n2 ranks against serial: force {errF:.2e}, sensors {errp:.2e}")
+    assert errF < 0.005 and errp < 0.005
+    assert (d / "processor1").is_dir() and (d / "0.05" / "U").is_file()   # reconstructed
