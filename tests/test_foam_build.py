@@ -100,12 +100,13 @@ def test_dictionaries_hold_the_case_in_si(case, built):
         assert bc["type"] == "powerLawSlip" and bc["alpha"] == "alpha.smc"
         assert (bc["lambda"], bc["m"], bc["v0"]) == pytest.approx((3e6, 0.6, 1e-3))
         assert str(bc["moving"]) == moving
-    assert U["vent"]["type"] == "pressureInletOutletVelocity"
+    assert (U["vent"]["type"], U["vent"]["fixedIn"]) == ("vent", "smc")   # closed for SMC
     assert U["frontAndBack"]["type"] == "empty"
     T = parsed(built, "0/T")["boundaryField"]["bottomMold"]
     assert T["type"] == "moldHeatFlux"
     assert (T["Tmold"], T["conductance"]) == pytest.approx((418.15, 403))
-    assert parsed(built, "0/p_rgh")["boundaryField"]["vent"]["type"] == "totalPressure"
+    pv = parsed(built, "0/p_rgh")["boundaryField"]["vent"]
+    assert (pv["type"], pv["fixedIn"]) == ("vent", "air")               # ambient for air
     assert os.access(built / "Allrun", os.X_OK)
     assert str(ROOT / "etc" / "openfoam.sh") in (built / "Allrun").read_text()
 

@@ -1,0 +1,205 @@
+/*---------------------------------------------------------------------------*\
+  =========                 |
+  \\      /  F ield         | OpenFOAM: The Open Source CFD Toolbox
+   \\    /   O peration     |
+    \\  /    A nd           | www.openfoam.com
+     \\/     M anipulation  |
+-------------------------------------------------------------------------------
+    Copyright (C) 2011-2017 OpenFOAM Foundation
+    Copyright (C) 2017 OpenCFD Ltd.
+    Modified for foamsmc (smcFoam): the mold vent, from inletOutlet
+-------------------------------------------------------------------------------
+License
+    This file is part of OpenFOAM.
+
+    OpenFOAM is free software: you can redistribute it and/or modify it
+    under the terms of the GNU General Public License as published by
+    the Free Software Foundation, either version 3 of the License, or
+    (at your option) any later version.
+
+    OpenFOAM is distributed in the hope that it will be useful, but WITHOUT
+    ANY WARRANTY; without even the implied warranty of MERCHANTABILITY or
+    FITNESS FOR A PARTICULAR PURPOSE.  See the GNU General Public License
+    for more details.
+
+    You should have received a copy of the GNU General Public License
+    along with OpenFOAM.  If not, see <http://www.gnu.org/licenses/>.
+
+\*---------------------------------------------------------------------------*/
+
+#include "ventFvPatchField.H"
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+template<class Type>
+Foam::ventFvPatchField<Type>::ventFvPatchField
+(
+    const fvPatch& p,
+    const DimensionedField<Type, volMesh>& iF
+)
+:
+    mixedFvPatchField<Type>(p, iF),
+    alphaName_("alpha.smc"),
+    fixedInSmc_(true),
+    alphaClosed_(0.05)
+{
+    this->refValue() = Zero;
+    this->refGrad() = Zero;
+    this->valueFraction() = 0.0;
+}
+
+
+template<class Type>
+Foam::ventFvPatchField<Type>::ventFvPatchField
+(
+    const ventFvPatchField<Type>& ptf,
+    const fvPatch& p,
+    const DimensionedField<Type, volMesh>& iF,
+    const fvPatchFieldMapper& mapper
+)
+:
+    mixedFvPatchField<Type>(ptf, p, iF, mapper),
+    alphaName_(ptf.alphaName_),
+    fixedInSmc_(ptf.fixedInSmc_),
+    alphaClosed_(ptf.alphaClosed_)
+{}
+
+
+template<class Type>
+Foam::ventFvPatchField<Type>::ventFvPatchField
+(
+    const fvPatch& p,
+    const DimensionedField<Type, volMesh>& iF,
+    const dictionary& dict
+)
+:
+    mixedFvPatchField<Type>(p, iF),
+    alphaName_(dict.lookupOrDefault<word>("alpha", "alpha.smc")),
+    fixedInSmc_(true),
+    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", 0.05))
+{
+    this->patchType() = dict.lookupOrDefault<word>("patchType", word::null);
+
+    const word fixedIn(dict.get<word>("fixedIn"));
+    if (fixedIn != "smc" && fixedIn != "air")
+    {
+        FatalIOErrorInFunction(dict)
+            << "fixedIn " << fixedIn << ": expected smc or air"
+            << exit(FatalIOError);
+    }
+    fixedInSmc_ = (fixedIn == "smc");
+
+    this->refValue() = Field<Type>("refValue", dict, p.size());
+
+    if (dict.found("value"))
+    {
+        fvPatchField<Type>::operator=
+        (
+            Field<Type>("value", dict, p.size())
+        );
+    }
+    else
+    {
+        fvPatchField<Type>::operator=(this->refValue());
+    }
+
+    this->refGrad() = Zero;
+    this->valueFraction() = 0.0;
+}
+
+
+template<class Type>
+Foam::ventFvPatchField<Type>::ventFvPatchField
+(
+    const ventFvPatchField<Type>& ptf
+)
+:
+    mixedFvPatchField<Type>(ptf),
+    alphaName_(ptf.alphaName_),
+    fixedInSmc_(ptf.fixedInSmc_),
+    alphaClosed_(ptf.alphaClosed_)
+{}
+
+
+template<class Type>
+Foam::ventFvPatchField<Type>::ventFvPatchField
+(
+    const ventFvPatchField<Type>& ptf,
+    const DimensionedField<Type, volMesh>& iF
+)
+:
+    mixedFvPatchField<Type>(ptf, iF),
+    alphaName_(ptf.alphaName_),
+    fixedInSmc_(ptf.fixedInSmc_),
+    alphaClosed_(ptf.alphaClosed_)
+{}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+template<class Type>
+void Foam::ventFvPatchField<Type>::updateCoeffs()
+{
+    if (this->updated())
+    {
+        return;
+    }
+
+    // closure of each face: 0 open (air), 1 shut (paste)
+    const scalarField alphap
+    (
+        min
+        (
+            max
+            (
+                this->patch().template
+                    lookupPatchField<volScalarField, scalar>(alphaName_)
+               /max(alphaClosed_, SMALL),
+                scalar(0)
+            ),
+            scalar(1)
+        )
+    );
+
+    if (fixedInSmc_)
+    {
+        this->valueFraction() = alphap;
+    }
+    else
+    {
+        this->valueFraction() = 1 - alphap;
+    }
+
+    mixedFvPatchField<Type>::updateCoeffs();
+}
+
+
+template<class Type>
+void Foam::ventFvPatchField<Type>::write(Ostream& os) const
+{
+    fvPatchField<Type>::write(os);
+    os.writeEntryIfDifferent<word>("alpha", "alpha.smc", alphaName_);
+    os.writeEntry("fixedIn", word(fixedInSmc_ ? "smc" : "air"));
+    os.writeEntryIfDifferent<scalar>("alphaClosed", 0.05, alphaClosed_);
+    this->refValue().writeEntry("refValue", os);
+    this->writeEntry("value", os);
+}
+
+
+// * * * * * * * * * * * * * * * Member Operators  * * * * * * * * * * * * * //
+
+template<class Type>
+void Foam::ventFvPatchField<Type>::operator=
+(
+    const fvPatchField<Type>& ptf
+)
+{
+    fvPatchField<Type>::operator=
+    (
+        this->valueFraction()*this->refValue()
+        + (1 - this->valueFraction())*ptf
+    );
+}
+
+
+// ************************************************************************* //
