@@ -38,6 +38,12 @@ numerics:
   oned:
     cells: 80             # converged; the paper used 40 points
     temperature: conduction
+  foam:                   # a coarse 2D strip: a few minutes on 2 cores
+    cells_x: 160
+    cells_z: 6
+    max_delta_t: 5 ms
+    processors: 2
+    end_after_switch: 1 s # the tool is full about 0.9 s after the switch
 
 output:
   end_after_switch: 8 s

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import Optional, Literal
 
 import pydantic
 
@@ -136,7 +136,8 @@ class Foam(Strict):
     delta_t: Q("time", gt=0) = 1e-4                        # initial step
     max_delta_t: Q("time", gt=0) = 1e-3
     outer_correctors: int = pydantic.Field(default=60, ge=1)  # PIMPLE cap per time step
-    force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # estimated error of F
+    force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # F change over 5 its
+    end_after_switch: Optional[Q("time", gt=0)] = None    # default output.end_after_switch
     write_interval: Q("time", gt=0) = 0.1
     processors: int = pydantic.Field(default=1, ge=1)
     vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)

@@ -248,7 +248,7 @@ def render(case: Case) -> dict[str, str]:
         "maxForce": num(pr.max_force), "controller": pr.controller,
         "controlPeriod": num(pr.control_period), "Pp": num(pr.P_p), "Pi": num(pr.P_i),
         "Kp": num(pr.pi.K_p), "Ti": num(pr.pi.T_i),
-        "endAfterSwitch": num(case.output.end_after_switch),
+        "endAfterSwitch": num(f.end_after_switch or case.output.end_after_switch),
         "sensors": "\n".join(f"    {n:<8s}{num(s.x)};" for n, s in g.sensors.items()),
         "sides": sides, "sidesType": sides_type,
         "lambda": num(fr.lambda_), "m": num(fr.m), "v0": num(fr.v0),

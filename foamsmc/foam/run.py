@@ -89,11 +89,14 @@ def parse_line(line: str) -> dict | None:
 
 class Progress:
     """Simulated time against endTime from the solver's log lines: a tqdm bar on a
-    terminal, a status line every 10 % of endTime otherwise (``enabled=False``: silent).
+    terminal, a status line every 10 % of endTime or every ``every`` seconds of wall time,
+    whichever comes first, otherwise (``enabled=False``: silent).
     At the switch to force control the end becomes t_switch + endAfterSwitch."""
 
-    def __init__(self, start: float, end: float, end_after_switch: float, enabled: bool):
+    def __init__(self, start: float, end: float, end_after_switch: float, enabled: bool,
+                 every: float = 30.0):
         self.t, self.end, self.after = start, end, end_after_switch
+        self.every, self._last = every, time.monotonic()
         self.press: dict = {}
         self.t_switch: float | None = None
         self.enabled, self.bar, self._next = enabled, None, start
@@ -138,9 +141,10 @@ class Progress:
             if self.press:
                 self.bar.set_postfix_str(self._status(), refresh=False)
             self.bar.update(min(t, self.end) - self.bar.n)
-        elif self.enabled and t >= self._next:
+        elif self.enabled and (t >= self._next or time.monotonic() - self._last >= self.every):
             print(f"smcFoam t = {t:.4g} s of {self.end:.4g} s  {self._status()}", flush=True)
             self._next = t + 0.1 * self.end
+            self._last = time.monotonic()
 
     def _status(self) -> str:
         p = self.press

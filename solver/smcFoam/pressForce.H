@@ -82,4 +82,30 @@
             << " s after the switch" << endl;
         runTime.writeAndEnd();
     }
+    else
+    {
+        // The tool is full when the paste shuts the vent (libsmc's vent
+        // condition, its fixed-value fraction on U): the incompressible SMC
+        // can then not be squeezed further, the pressure equation loses its
+        // last fixed value and the iterations diverge. End the run there.
+        const fvPatchVectorField& Uvent = U.boundaryField()[ventPatchi];
+        const scalarField& magSfVent = mesh.magSf().boundaryField()[ventPatchi];
+        const scalar ventArea = gSum(magSfVent);
+        if (isA<mixedFvPatchVectorField>(Uvent) && ventArea > 0)
+        {
+            const scalarField& shut =
+                refCast<const mixedFvPatchVectorField>(Uvent).valueFraction();
+            const scalar open = gSum((1 - shut)*magSfVent)/ventArea;
+            if (open < 1)
+            {
+                Info<< "Press: vent " << 100*open << " % open" << endl;
+            }
+            if (open < press.ventOpenToEnd())
+            {
+                Info<< "Press: the tool is full at t = " << runTime.value()
+                    << " s (vent " << 100*open << " % open): end" << endl;
+                runTime.writeAndEnd();
+            }
+        }
+    }
 }

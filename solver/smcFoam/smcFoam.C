@@ -42,6 +42,7 @@ Description
 #include "pressController.H"
 #include "pressPimpleControl.H"
 #include "moldForce.H"
+#include "mixedFvPatchFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 

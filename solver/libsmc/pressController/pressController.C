@@ -31,6 +31,7 @@ void Foam::pressController::readParameters()
     topPatch_ = dict.get<word>("topPatch");
     bottomPatch_ = dict.get<word>("bottomPatch");
     ventPatch_ = dict.lookupOrDefault<word>("ventPatch", "vent");
+    ventOpenToEnd_ = dict.lookupOrDefault<scalar>("ventOpenToEnd", 0.5);
     widthScale_ = dict.get<scalar>("widthScale");
     profile_ = dict.get<List<Tuple2<scalar, scalar>>>("profile");
     maxForce_ = dict.get<scalar>("maxForce");

@@ -53,6 +53,8 @@ Usage
     topPatch        topMold;
     bottomPatch     bottomMold;
     ventPatch       vent;                   // optional, default vent
+    ventOpenToEnd   0.5;                    // optional: the run ends when less of
+                                            // the vent is open (the tool is full)
     widthScale      9;                      // tool width / strip width
     profile         ( (0.01 -0.001) (0 -0.001) );   // (gap speed), gaps decreasing
     maxForce        4.4e6;
@@ -111,6 +113,9 @@ private:
         word topPatch_;
         word bottomPatch_;
         word ventPatch_;
+
+        //- Open fraction of the vent below which the tool is full
+        scalar ventOpenToEnd_;
         scalar widthScale_;
 
         //- Profile pairs (gap, speed), gaps decreasing
@@ -225,6 +230,7 @@ public:
             const word& topPatch() const { return topPatch_; }
             const word& bottomPatch() const { return bottomPatch_; }
             const word& ventPatch() const { return ventPatch_; }
+            scalar ventOpenToEnd() const { return ventOpenToEnd_; }
             scalar widthScale() const { return widthScale_; }
             scalar maxForce() const { return maxForce_; }
             const wordList& sensorNames() const { return sensorNames_; }
