@@ -66,7 +66,7 @@ def test_dictionaries_hold_the_case_in_si(case, built):
     assert press["sensors"] == pytest.approx({n: s.x for n, s in g.sensors.items()}, rel=1e-12)
     assert press["sensors"]["P2"] == pytest.approx(0.146)
     assert (press["controller"], press["controlPeriod"], press["endAfterSwitch"]) == \
-        ("exact", 0.01, 8)
+        ("exact", 0.01, 1)   # numerics.foam.end_after_switch, not the 8 s of the 1D model
     assert (press["Pp"], press["Pi"], press["Kp"], press["Ti"]) == (0.5, 0.5, 0.5, 0.05)
     assert (press["topPatch"], press["bottomPatch"]) == ("topMold", "bottomMold")
 
@@ -89,10 +89,10 @@ def test_dictionaries_hold_the_case_in_si(case, built):
     ctl = parsed(built, "system/controlDict")
     assert ctl["application"] == "smcFoam" and ctl["endTime"] == case.output.max_time == 60
     assert (ctl["deltaT"], ctl["maxDeltaT"], ctl["writeInterval"], ctl["maxAlphaCo"]) == \
-        pytest.approx((1e-4, 1e-3, 0.1, 0.5))
+        pytest.approx((1e-4, 5e-3, 0.1, 0.5))   # max_delta_t 5 ms in the case
     assert ctl["maxCo"] == 5          # the flow Courant number is limited by the air at the vent
     assert str(ctl["adjustTimeStep"]) == "yes"
-    assert parsed(built, "system/decomposeParDict")["numberOfSubdomains"] == 1
+    assert parsed(built, "system/decomposeParDict")["numberOfSubdomains"] == 2   # the case's processors
 
     U = parsed(built, "0/U")["boundaryField"]
     for patch, moving in (("bottomMold", "false"), ("topMold", "true")):
@@ -327,7 +327,8 @@ print("End")
 
 @needs_openfoam
 def test_run_follows_the_solver_resumes_and_reports_failures(tmp_path, monkeypatch, capsys):
-    c = load_case(CASE, COARSE + ["output.end_after_switch=0.2 s", "output.max_time=1 s"])
+    c = load_case(CASE, COARSE + ["numerics.foam.end_after_switch=0.2 s", "output.max_time=1 s",
+                                  "numerics.foam.processors=1"])
     d = build_case(c, tmp_path / "run")
     bindir = tmp_path / "bin"
     bindir.mkdir()
