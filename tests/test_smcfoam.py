@@ -5,7 +5,6 @@ it (build-case, DIR/Allrun, post) against the 1D model of the same case, and ser
 for the 1D model, incompressible and fiber-free (smcFoam has neither compaction nor fiber
 stress yet)."""
 
-import csv
 import shutil
 import subprocess
 from pathlib import Path
@@ -15,8 +14,9 @@ import pytest
 
 from foamsmc.cli import main
 from foamsmc.config.case import load_case
-from foamsmc.foam import build_case, post_case, run_case
+from foamsmc.foam import build_case, run_case
 from foamsmc.foam.post import read_press_dat
+from foamsmc.tables import read_csv
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
@@ -70,10 +70,8 @@ def press(d: Path) -> dict[str, np.ndarray]:
 
 
 def rows(path: Path) -> dict[str, np.ndarray]:
-    with path.open() as fh:
-        r = list(csv.DictReader(fh))
-    return {k: np.array([float(x[k]) if x[k] not in ("", "velocity", "force") else np.nan
-                         for x in r]) for k in r[0]}
+    """A timeseries.csv (t_rel is empty before the switch)."""
+    return read_csv(path, text_columns=("mode",), empty_as_nan=True)
 
 
 def friction_exact(case, h, hdot, x):

@@ -114,10 +114,8 @@ public:
             dF_ = F - F_;
             F_ = F;
             ++nF_;
-            nSmall_ =
-                (nF_ >= 2 && forceChange() <= forceTolerance_)
-              ? nSmall_ + 1
-              : 0;
+            // forceChange() is GREAT for the first force of a step
+            nSmall_ = forceChange() <= forceTolerance_ ? nSmall_ + 1 : 0;
         }
 
         //- Force of the last outer iteration
@@ -130,12 +128,6 @@ public:
         scalar forceChange() const
         {
             return nF_ >= 2 ? mag(dF_)/max(mag(F_), VSMALL) : GREAT;
-        }
-
-        //- Number of outer iterations the force change has stayed small
-        label forceSmallIterations() const
-        {
-            return nSmall_;
         }
 
         virtual bool criteriaSatisfied()
