@@ -161,3 +161,35 @@ def test_parallel_run_matches_serial(friction_run, tmp_path):
     print(f"\n2 ranks against serial: force {errF:.2e}, sensors {errp:.2e}")
     assert errF < 0.005 and errp < 0.005
     assert (d / "processor1").is_dir() and (d / "0.05" / "U").is_file()   # reconstructed
+
+
+def test_resume_after_the_switch_continues_the_run(tmp_path):
+    """A run stopped after the switch to force control and resumed from its last written time
+    gives the press history of the uninterrupted run: the controller's state (mode, speed,
+    measured sensitivity) and the vent's SMC tally come back from <time>/uniform/pressState,
+    and press.dat keeps the lines from before the restart. The resume runs on 2 ranks
+    (decomposePar carries the state to the processors)."""
+    overrides = ["press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
+                 "output.max_time=60 ms"]
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    build_case(tiny(*overrides), whole)
+    build_case(tiny(*overrides[:-1], "output.max_time=30 ms"), part)
+    run_case(whole, progress=False)
+    run_case(part, progress=False)
+    a = press(whole)
+    t_switch = a["t"][np.argmax(a["mode"] == "force")]
+    assert 0 < t_switch < 0.03, "the switch must come before the stop at 30 ms"
+    cd = part / "system" / "controlDict"
+    cd.write_text(cd.read_text().replace("endTime         0.03;", "endTime         0.06;"))
+    assert "0.06" in cd.read_text()
+    run_case(part, np=2, resume=True, progress=False)
+    b = press(part)
+    assert b["t"][0] == a["t"][0] and b["t"][-1] == pytest.approx(0.06)   # nothing lost
+    late = a["t"] > 0.03
+    assert (b["mode"][b["t"] > 0.03] == "force").all()
+    Fb = np.interp(a["t"][late], b["t"], b["F"])
+    errF = np.abs(Fb / a["F"][late] - 1).max()
+    hb = np.interp(a["t"][late], b["t"], b["h"])
+    errh = np.abs(hb - a["h"][late]).max()
+    print(f"\nresumed at 30 ms against the whole run: force {errF:.2e}, gap {errh * 1e9:.1f} nm")
+    assert errF < 2e-3 and errh < 1e-7

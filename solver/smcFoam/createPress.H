@@ -72,21 +72,58 @@ List<labelList> sensorFaces(press.sensorNames().size());
 // SMC mass that left through the vent (scaled to the tool width)
 scalar smcOut = 0;
 
-// postProcessing/press.dat: one line per time step
+// The controller's state and smcOut at write times (<time>/uniform), so that
+// a run started from a written time continues where it was
+IOdictionary pressState
+(
+    IOobject
+    (
+        "pressState",
+        runTime.timeName(),
+        "uniform",
+        runTime,
+        IOobject::READ_IF_PRESENT,
+        IOobject::AUTO_WRITE
+    )
+);
+
+press.start(runTime.value(), h);
+const bool restart = pressState.found("switched");
+if (restart)
+{
+    press.restore(pressState);
+    smcOut = pressState.get<scalar>("smcOut");
+}
+
+// postProcessing/press.dat: one line per time step; a restart appends (the
+// lines after the restart time from before are superseded: post keeps the
+// last line of a time)
 autoPtr<OFstream> pressFilePtr;
 if (Pstream::master())
 {
     const fileName dir(runTime.globalPath()/"postProcessing");
     mkDir(dir);
-    pressFilePtr.reset(new OFstream(dir/"press.dat"));
+    const bool append = restart && isFile(dir/"press.dat");
+    pressFilePtr.reset
+    (
+        new OFstream
+        (
+            dir/"press.dat",
+            IOstream::ASCII,
+            IOstream::currentVersion,
+            IOstream::UNCOMPRESSED,
+            append
+        )
+    );
     OFstream& os = pressFilePtr();
     os.precision(10);
-    os  << "# t h hdot F mode smcMass smcOut";
-    for (const word& name : press.sensorNames())
+    if (!append)
     {
-        os  << " p_" << name;
+        os  << "# t h hdot F mode smcMass smcOut";
+        for (const word& name : press.sensorNames())
+        {
+            os  << " p_" << name;
+        }
+        os  << endl;
     }
-    os  << endl;
 }
-
-press.start(runTime.value(), h);

@@ -69,6 +69,10 @@
 
     press.update(runTime.value(), runTime.deltaTValue(), h, F);
 
+    // written with the fields at write times (also by writeAndEnd below)
+    press.store(pressState);
+    pressState.set("smcOut", smcOut);
+
     if (press.switched() && press.speed() != hdot)
     {
         Info<< "Press: next control period hdot = " << press.speed()

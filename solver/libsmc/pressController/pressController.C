@@ -427,4 +427,60 @@ bool Foam::pressController::finished(const scalar t) const
 }
 
 
+void Foam::pressController::store(dictionary& d) const
+{
+    d.set("switched", switched_);
+    d.set("tSwitch", tSwitch_);
+    d.set("periodEnd", periodEnd_);
+    d.set("hdot", hdot_);
+    d.set("hdotM", hdotM_);
+    d.set("integral", integral_);
+    d.set("epsSum", epsSum_);
+    d.set("epsLast", epsLast_);
+    d.set("hdotLast", hdotLast_);
+    d.set("havePrev", havePrev_);
+    d.set("tPrev", tPrev_);
+    d.set("FPrev", FPrev_);
+    d.set("hdotPrev", hdotPrev_);
+    d.set("tHold", tHold_);
+    d.set("FHold", FHold_);
+    d.set("drift", drift_);
+    d.set("haveSensitivity", haveSensitivity_);
+    d.set("sensitivity", sensitivity_);
+    d.set("sensitivityUsed", sensitivityUsed_);
+}
+
+
+void Foam::pressController::restore(const dictionary& d)
+{
+    switched_ = d.get<bool>("switched");
+    tSwitch_ = d.get<scalar>("tSwitch");
+    periodEnd_ = d.get<scalar>("periodEnd");
+    hdot_ = d.get<scalar>("hdot");
+    hdotM_ = d.get<scalar>("hdotM");
+    integral_ = d.get<scalar>("integral");
+    epsSum_ = d.get<scalar>("epsSum");
+    epsLast_ = d.get<scalar>("epsLast");
+    hdotLast_ = d.get<scalar>("hdotLast");
+    havePrev_ = d.get<bool>("havePrev");
+    tPrev_ = d.get<scalar>("tPrev");
+    FPrev_ = d.get<scalar>("FPrev");
+    hdotPrev_ = d.get<scalar>("hdotPrev");
+    tHold_ = d.get<scalar>("tHold");
+    FHold_ = d.get<scalar>("FHold");
+    drift_ = d.get<scalar>("drift");
+    haveSensitivity_ = d.get<bool>("haveSensitivity");
+    sensitivity_ = d.get<scalar>("sensitivity");
+    sensitivityUsed_ = d.get<scalar>("sensitivityUsed");
+
+    Info<< "Press: restart in " << (switched_ ? "force" : "velocity")
+        << " mode at hdot = " << hdot_;
+    if (switched_)
+    {
+        Info<< ", switched at t = " << tSwitch_;
+    }
+    Info<< endl;
+}
+
+
 // ************************************************************************* //

@@ -290,6 +290,16 @@ public:
 
             //- True once the run is endAfterSwitch past the switch
             bool finished(const scalar t) const;
+
+
+        // Restart
+
+            //- Write the controller's state (mode, speeds, history) into d:
+            //  smcFoam keeps it in <time>/uniform/pressState
+            void store(dictionary& d) const;
+
+            //- Continue from a state written by store() (after start())
+            void restore(const dictionary& d);
 };
 
 
