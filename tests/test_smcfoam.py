@@ -193,3 +193,41 @@ def test_resume_after_the_switch_continues_the_run(tmp_path):
     errh = np.abs(hb - a["h"][late]).max()
     print(f"\nresumed at 30 ms against the whole run: force {errF:.2e}, gap {errh * 1e9:.1f} nm")
     assert errF < 2e-3 and errh < 1e-7
+
+
+def test_planar_elongation_orientation(tmp_path):
+    """Physics notes 6.1 in smcFoam: the frictionless squeeze stretches every SMC element by
+    a = h0/h in x and not in y, so that planar isotropic fibers reach A_xx = a/(a + 1) (exact,
+    closure-free). The SMC-average A_xx against the exact value, against Python's IBOF
+    integration of the same stretching (foamsmc.orientation.jeffery) and against the 1D model
+    of the same case: within 0.01 (the issue) -- measured within about 1e-3."""
+    from foamsmc.oned import run
+    from foamsmc.orientation import jeffery
+
+    case = tiny(*FRICTIONLESS, *ONED_ALIKE, "geometry.stack_length=100 mm",
+                "press.profile=[[10 mm, -20 mm/s], [0 mm, -20 mm/s]]", "output.max_time=100 ms",
+                "numerics.foam.write_interval=50 ms")
+    d = build_case(case, tmp_path / "elongation")
+    run_case(d, progress=False)
+    p = press(d)
+    h0, hdot = case.geometry.stack_height, -20e-3
+    a = h0 / p["h"]
+    exact, _ = jeffery.planar_elongation_exact(a)
+    # IBOF along the same history: D = diag(-hdot/h, 0, hdot/h), h = h0 + hdot t
+    t_end = float(p["t"][-1])
+    _, A = jeffery.integrate(np.diag([0.5, 0.5, 0.0]),
+                             lambda t: np.diag([-hdot, 0.0, hdot]) / (h0 + hdot * t),
+                             (0.0, t_end), t_eval=p["t"])
+    ibof = A[:, 0, 0]
+    oned = run(case, progress=False)
+    oned_Axx = np.interp(p["t"], oned.series("t"), oned.series("A_avg")[:, 0])
+    errs = {"exact": np.abs(p["Axx"] - exact).max(), "IBOF": np.abs(p["Axx"] - ibof).max(),
+            "1D": np.abs(p["Axx"] - oned_Axx).max()}
+    print(f"\n6.1 smcFoam to a = {a[-1]:.3f}: A_xx {p['Axx'][-1]:.5f} (exact {exact[-1]:.5f}, "
+          f"IBOF {ibof[-1]:.5f}, 1D {oned_Axx[-1]:.5f}); max differences "
+          + ", ".join(f"{k} {v:.1e}" for k, v in errs.items()))
+    assert a[-1] > 1.75
+    assert max(errs.values()) < 0.01
+    # the fibers stay in the plane but for a tilt at the front (A_zz ~ 1e-5)
+    assert np.abs(p["Axx"] + p["Ayy"] - 1).max() < 1e-4 and np.abs(p["Axy"]).max() < 1e-9
+    assert np.abs(p["smcMass"] / p["smcMass"][0] - 1).max() < 1e-3

@@ -102,6 +102,8 @@ class Press(Strict):
 
 
 class Fibers(Strict):
+    """The fibers' state in the stack (their material data are on the card)."""
+
     initial_orientation: Literal["planar_isotropic"] = "planar_isotropic"
 
 

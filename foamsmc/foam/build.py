@@ -29,8 +29,12 @@ TEMPLATES = ROOT / "templates"
 FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "system/fvSolution",
          "system/setFieldsDict", "system/decomposeParDict",
          "constant/g", "constant/transportProperties", "constant/thermalProperties",
-         "constant/pressProperties",
-         "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "Allrun")
+         "constant/pressProperties", "constant/orientationProperties",
+         "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "0/A", "Allrun")
+
+#: Initial orientation tensors by name (case key fibers.initial_orientation), as
+#: OpenFOAM's symmTensor components (xx xy xz yy yz zz): the stack's plane is x-y.
+INITIAL_ORIENTATION = {"planar_isotropic": (0.5, 0, 0, 0.5, 0, 0)}
 
 #: Air displaced by the stack (SI): density, specific heat, conductivity.
 AIR = {"rho": 1.2, "Cp": 1005.0, "kappa": 0.026}
@@ -255,6 +259,10 @@ def render(case: Case) -> dict[str, str]:
         "T0": num(p.initial_temperature), "Tmold": num(p.mold_temperature),
         "conductance": num(th.gap_conductance), "preheat": num(p.preheat_time),
         "internalField": _scalar_list(initial_temperature(case, mesh)),
+        "initialOrientation": case.fibers.initial_orientation.replace("_", " "),
+        "AInternalField": f"uniform {vec(INITIAL_ORIENTATION[case.fibers.initial_orientation])}",
+        "closure": m.fibers.closure, "shapeFactor": num(m.fibers.shape_factor),
+        "interaction": num(m.fibers.interaction), "eta2Ratio": num(m.fibers.eta2_ratio),
     }
     return {name: _render(name, values) for name in FILES}
 

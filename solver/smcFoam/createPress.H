@@ -119,7 +119,7 @@ if (Pstream::master())
     os.precision(10);
     if (!append)
     {
-        os  << "# t h hdot F mode smcMass smcOut";
+        os  << "# t h hdot F mode smcMass smcOut Axx Ayy Axy";
         for (const word& name : press.sensorNames())
         {
             os  << " p_" << name;

@@ -36,9 +36,12 @@
         }
     }
 
-    const scalar smcMass =
-        press.widthScale()*rho1.value()
-       *gSum(alpha1.primitiveField()*mesh.V().field());
+    const scalarField smcV(alpha1.primitiveField()*mesh.V().field());
+    const scalar smcMass = press.widthScale()*rho1.value()*gSum(smcV);
+
+    // Orientation of the whole charge: SMC-volume average of A
+    const symmTensor Aavg =
+        gSum(smcV*A.primitiveField())/max(gSum(smcV), VSMALL);
 
     smcOut +=
         press.widthScale()*rho1.value()
@@ -59,7 +62,8 @@
     {
         OFstream& os = pressFilePtr();
         os  << runTime.value() << ' ' << h << ' ' << hdot << ' ' << F
-            << ' ' << mode << ' ' << smcMass << ' ' << smcOut;
+            << ' ' << mode << ' ' << smcMass << ' ' << smcOut
+            << ' ' << Aavg.xx() << ' ' << Aavg.yy() << ' ' << Aavg.xy();
         for (const scalar ps : sensorP)
         {
             os  << ' ' << ps;

@@ -40,6 +40,7 @@ Description
 #include "uniformDimensionedFields.H"
 #include "OFstream.H"
 #include "pressController.H"
+#include "fiberOrientation.H"
 #include "pressPimpleControl.H"
 #include "moldForce.H"
 #include "mixedFvPatchFields.H"
@@ -95,6 +96,7 @@ int main(int argc, char *argv[])
     );
 
     #include "createFields.H"
+    #include "createOrientation.H"
     #include "createAlphaFluxes.H"
     #include "createPress.H"
     #include "initialiseU.H"
@@ -184,6 +186,8 @@ int main(int argc, char *argv[])
             Info<< "PIMPLE: force " << pimple.force() << " N, change "
                 << pimple.forceChange() << endl;
         }
+
+        #include "AEqn.H"
 
         #include "pressForce.H"
 

@@ -1,0 +1,28 @@
+// Fiber orientation, carried with the SMC: with the SMC's volume flux of the
+// step (alphaPhiStep, the one MULES advected alpha with),
+//
+//     d(alpha A)/dt + div(alphaPhi A) = alpha DA/Dt,
+//
+// so that a cell the front has just reached holds the orientation of the
+// SMC that came in, not the air's. MULES's discrete alpha balance makes this
+// keep a uniform A uniform on the moving mesh. A small floor alphaSmall
+// (times (A - A_old)/dt) keeps A in the air cells where it was. The rate
+// (fiberOrientation::rate) is explicit at the start of the step; then A is
+// projected onto physical tensors (trace 1, PSD).
+{
+    const volTensorField gradU(fvc::grad(U));
+    const dimensionedScalar alphaSmallByDt(orientation.alphaSmall()/runTime.deltaT());
+
+    fvSymmTensorMatrix AEqn
+    (
+        fvm::ddt(alpha1, A) + fvm::div(alphaPhiStep, A)
+      + fvm::Sp(alphaSmallByDt, A)
+     ==
+        alpha1()*orientation.rate(A.oldTime(), gradU)
+      + alphaSmallByDt*A.oldTime()()
+    );
+
+    AEqn.solve();
+
+    orientation.project(A);
+}
