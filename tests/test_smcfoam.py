@@ -1,9 +1,9 @@
 """smcFoam on a tiny 2D strip (tests/cases/tiny_strip.yaml, 40 x 6 cells, 50 ms of closing at
 1 mm/s): the exact squeeze flows of physics notes 6.2 and 6.3, the case pipeline as a user runs
 it (build-case, DIR/Allrun, post) against the 1D model of the same case, and serial against
-2 ranks. The paste is made Newtonian and isothermal (n = 1 gives eta = D1/2; alpha1 = 0) and,
-for the 1D model, incompressible and fiber-free (smcFoam has neither compaction nor fiber
-stress yet)."""
+2 ranks, restarts, the fiber orientation (6.1) and the squeeze with the fiber stress. The paste
+is made Newtonian and isothermal (n = 1 gives eta = D1/2; alpha1 = 0) and, for the 1D model,
+incompressible (smcFoam has no compaction yet) and without fiber stress (NO_FIBERS)."""
 
 import shutil
 import subprocess
@@ -21,12 +21,13 @@ from foamsmc.tables import read_csv
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
 NEWTONIAN = ["material.viscosity.n=1", "material.viscosity.alpha1=0"]
+# Fibers without stress (eta2/eta ~ 1e-6; their orientation still evolves).
+NO_FIBERS = ["material.fibers.volume_fraction=1e-9"]
 # What the 1D model needs to solve the same problem: a stiff EOS (1e4 bar at 1 % compaction)
-# and no fibers.
+# and no fiber stress.
 ONED_ALIKE = ["material.compaction.table=stiff",
               "material.compaction.tables.stiff.hencky_strain=[0, -0.01]",
-              "material.compaction.tables.stiff.pressure=[0, 10000]",
-              "material.fibers.volume_fraction=1e-9"]
+              "material.compaction.tables.stiff.pressure=[0, 10000]", *NO_FIBERS]
 FRICTIONLESS = ["material.friction.lambda=0 Pa s/m"]
 
 needs_smcfoam = pytest.mark.skipif(
@@ -60,7 +61,7 @@ def friction_run(tmp_path_factory):
 @pytest.fixture(scope="module")
 def frictionless_run(tmp_path_factory):
     d = tmp_path_factory.mktemp("smcfoam") / "frictionless"
-    build_case(tiny(*FRICTIONLESS), d)
+    build_case(tiny(*FRICTIONLESS, *NO_FIBERS), d)
     run_case(d, progress=False)
     return d
 
@@ -169,7 +170,7 @@ def test_resume_after_the_switch_continues_the_run(tmp_path):
     measured sensitivity) and the vent's SMC tally come back from <time>/uniform/pressState,
     and press.dat keeps the lines from before the restart. The resume runs on 2 ranks
     (decomposePar carries the state to the processors)."""
-    overrides = ["press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
+    overrides = [*NO_FIBERS, "press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
                  "output.max_time=60 ms"]
     whole, part = tmp_path / "whole", tmp_path / "part"
     build_case(tiny(*overrides), whole)
@@ -231,3 +232,38 @@ def test_planar_elongation_orientation(tmp_path):
     # the fibers stay in the plane but for a tilt at the front (A_zz ~ 1e-5)
     assert np.abs(p["Axx"] + p["Ayy"] - 1).max() < 1e-4 and np.abs(p["Axy"]).max() < 1e-9
     assert np.abs(p["smcMass"] / p["smcMass"][0] - 1).max() < 1e-3
+
+
+def fiber_squeeze(tmp_path, max_delta_t: str):
+    """The frictionless Newtonian squeeze with the card's fibers (eta2/eta ~ 2490): force
+    history against physics notes 6.2 with the fiber stress,
+    F = W X (|hdot|/h) [4 eta + eta2 A_xxxx], A_xxxx of 6.1 at a = h0/h."""
+    from foamsmc.orientation import jeffery
+
+    case = tiny(*FRICTIONLESS, f"numerics.foam.max_delta_t={max_delta_t}")
+    d = build_case(case, tmp_path / f"fibers_{max_delta_t.replace(' ', '')}")
+    run_case(d, progress=False)
+    g, p = case.geometry, press(d)
+    h, hdot = p["h"], p["hdot"]
+    a = g.stack_height / h
+    _, A4 = jeffery.planar_elongation_exact(a)
+    eta_ = eta(case)
+    eta2 = case.material.fibers.eta2_ratio * eta_
+    exact = g.tool_width * g.stack_length * a * np.abs(hdot) / h * (4 * eta_ + eta2 * A4)
+    return case, p, p["F"] / exact - 1
+
+
+def test_squeeze_with_fiber_stress_and_time_step_convergence(tmp_path):
+    """Physics notes 6.2 with the fiber stress at the card's eta2/eta ~ 2490 (the force ~235
+    times the paste's alone): within 3 % at every step, stable, and closer as the time step
+    halves (the explicit fiber stress and orientation converge in time)."""
+    errs = {}
+    for dt in ("2.5 ms", "1.25 ms"):
+        case, p, err = fiber_squeeze(tmp_path, dt)
+        errs[dt] = np.abs(err).max()
+        assert np.all(np.isfinite(p["F"])) and len(p["F"]) > 20
+    assert case.material.fibers.eta2_ratio > 2000
+    print("\n6.2 with fiber stress: max force error " + ", ".join(
+        f"{e:.2e} at dt {dt}" for dt, e in errs.items()))
+    assert max(errs.values()) < 0.03
+    assert errs["1.25 ms"] < errs["2.5 ms"]

@@ -16,6 +16,36 @@
         UEqn -= fvc::div(mu*dev2(Foam::T(fvc::grad(U))));
     }
 
+    // Fiber stress, explicit (it is ~2500 times the paste's viscous stress).
+    // Its isotropic part -eta2 (A:D)/3 I is left to the pressure: the SMC is
+    // incompressible, so p here is p + eta2 (A:D)/3 of physics notes 1.4 and
+    // the stress on the molds, -p I + tau + eta2 A4:D, is the same. (Lagging
+    // by one outer iteration, that part acts like an explicit pressure
+    // gradient of ~800 times the viscous stress, and the iterations diverged.)
+    // Stabilised by both-sides diffusion with the tensor diffusivity
+    // etaS = stabilisation eta2 (A + stabilisationIsotropic I): the implicit
+    // and explicit laplacians cancel once the outer iterations converge.
+    // eta2 A stiffens each direction about as the fibers do (A_xx against
+    // A_xxxx for the momentum along x); a scalar etaS converges as slowly as
+    // 1 - eta/eta2 per iteration, eta2 A alone (nothing across the fibers)
+    // diverged. Measured on the tiny strip (docs/foam.md).
+    if (orientation.fiberStress())
+    {
+        const volScalarField smc(min(max(alpha1, scalar(0)), scalar(1)));
+        sigmaF = smc*orientation.stress(A, fvc::grad(U)(), mu, false);
+
+        const volSymmTensorField etaS
+        (
+            "etaS",
+            orientation.stabilisation()*orientation.eta2Ratio()*smc*mu
+           *(A + orientation.stabilisationIsotropic()*symmTensor::I)
+        );
+        UEqn +=
+          - fvc::div(sigmaF)
+          - fvm::laplacian(etaS, U)
+          + fvc::laplacian(etaS, U);
+    }
+
     UEqn.relax();
 
     fvOptions.constrain(UEqn);

@@ -17,3 +17,21 @@ volSymmTensorField A
 
 fiberOrientation orientation(mesh);
 orientation.project(A);
+
+// Fiber stress of the SMC without its isotropic part, eta2 A4:D times the
+// SMC fraction (fiberOrientation::stress, UEqn.H: the pressure carries the
+// isotropic part), updated in every outer iteration; the press force and the
+// sensor pressures include it
+volSymmTensorField sigmaF
+(
+    IOobject
+    (
+        "fiberStress",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        orientation.fiberStress() ? IOobject::AUTO_WRITE : IOobject::NO_WRITE
+    ),
+    mesh,
+    dimensionedSymmTensor(dimPressure, Zero)
+);

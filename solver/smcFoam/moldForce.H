@@ -1,6 +1,6 @@
 // Compression force on a mold patch, scaled to the tool width:
-// widthScale sum_faces ((p I - tau).Sf).e_z, tau = 2 mu symm(grad(U)),
-// > 0 when the charge pushes the top mold up.
+// widthScale sum_faces ((p I - tau - sigmaF).Sf).e_z, tau = 2 mu symm(grad(U)),
+// sigmaF the fiber stress, > 0 when the charge pushes the top mold up.
 
 namespace Foam
 {
@@ -10,6 +10,7 @@ inline scalar moldForce
     const volScalarField& p,
     const volScalarField& mu,
     const volTensorField& gradU,
+    const volSymmTensorField& sigmaF,
     const label patchi,
     const scalar widthScale
 )
@@ -18,6 +19,7 @@ inline scalar moldForce
     const symmTensorField tau
     (
         2*mu.boundaryField()[patchi]*symm(gradU.boundaryField()[patchi])
+      + sigmaF.boundaryField()[patchi]
     );
     const vectorField force(p.boundaryField()[patchi]*Sf - (tau & Sf));
 

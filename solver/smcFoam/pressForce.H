@@ -1,21 +1,24 @@
 // Press force, mold pressures and SMC masses at the end of the time step;
 // the controller decides the closing speed of the next step.
 //
-// F = widthScale sum_topMold ((p I - tau).Sf).e_z, tau = 2 mu symm(grad(U)):
-// the push of the charge on the top mold, > 0 in compression.
-// Mold pressure at a sensor = -sigma_zz = p - tau_zz on the bottom mold,
+// F = widthScale sum_topMold ((p I - tau - sigmaF).Sf).e_z, tau = 2 mu
+// symm(grad(U)), sigmaF the fiber stress: the push of the charge on the top
+// mold, > 0 in compression.
+// Mold pressure at a sensor = -sigma_zz = p - tau_zz - sigmaF_zz on the
+// bottom mold,
 // 0 on faces with alpha_f < 0.5.
 {
     const volTensorField gradU(fvc::grad(U));
 
     const scalar F =
-        moldForce(p, mu, gradU, topPatchi, press.widthScale());
+        moldForce(p, mu, gradU, sigmaF, topPatchi, press.widthScale());
 
     scalarList sensorP(sensorFaces.size(), Zero);
     {
         const scalarField& pb = p.boundaryField()[bottomPatchi];
         const scalarField& mub = mu.boundaryField()[bottomPatchi];
         const tensorField& gradUb = gradU.boundaryField()[bottomPatchi];
+        const symmTensorField& sigmaFb = sigmaF.boundaryField()[bottomPatchi];
         const scalarField& alphab = alpha1.boundaryField()[bottomPatchi];
 
         forAll(sensorFaces, s)
@@ -26,7 +29,9 @@
             {
                 if (alphab[facei] >= 0.5)
                 {
-                    sum += pb[facei] - 2*mub[facei]*gradUb[facei].zz();
+                    sum +=
+                        pb[facei] - 2*mub[facei]*gradUb[facei].zz()
+                      - sigmaFb[facei].zz();
                 }
                 ++n;
             }

@@ -180,7 +180,8 @@ int main(int argc, char *argv[])
             (
                 moldForce
                 (
-                    p, mu, fvc::grad(U)(), topPatchi, press.widthScale()
+                    p, mu, fvc::grad(U)(), sigmaF, topPatchi,
+                    press.widthScale()
                 )
             );
             Info<< "PIMPLE: force " << pimple.force() << " N, change "

@@ -32,14 +32,27 @@ Foam::fiberOrientation::fiberOrientation(const objectRegistry& obr)
     xi_(get<scalar>("shapeFactor")),
     CI_(lookupOrDefault<scalar>("interaction", 0)),
     eta2Ratio_(lookupOrDefault<scalar>("eta2Ratio", 0)),
-    alphaSmall_(lookupOrDefault<scalar>("alphaSmall", 1e-6))
+    alphaSmall_(lookupOrDefault<scalar>("alphaSmall", 1e-6)),
+    stabilisation_(lookupOrDefault<scalar>("stabilisation", 1)),
+    stabilisationIsotropic_
+    (
+        lookupOrDefault<scalar>("stabilisationIsotropic", 0.1)
+    )
 {
-    if (mag(xi_) > 1 || CI_ < 0 || eta2Ratio_ < 0)
+    if
+    (
+        mag(xi_) > 1 || CI_ < 0 || eta2Ratio_ < 0 || stabilisation_ < 0
+     || stabilisationIsotropic_ < 0 || alphaSmall_ <= 0
+    )
     {
         FatalIOErrorInFunction(*this)
             << "orientationProperties: expected |shapeFactor| <= 1,"
-            << " interaction >= 0 and eta2Ratio >= 0, got shapeFactor "
-            << xi_ << ", interaction " << CI_ << ", eta2Ratio " << eta2Ratio_
+            << " interaction >= 0, eta2Ratio >= 0, stabilisation and"
+            << " stabilisationIsotropic >= 0 and alphaSmall > 0, got"
+            << " shapeFactor " << xi_ << ", interaction " << CI_
+            << ", eta2Ratio " << eta2Ratio_ << ", stabilisation "
+            << stabilisation_ << ", stabilisationIsotropic "
+            << stabilisationIsotropic_ << ", alphaSmall " << alphaSmall_
             << exit(FatalIOError);
     }
 
@@ -94,7 +107,8 @@ Foam::tmp<Foam::volSymmTensorField> Foam::fiberOrientation::stress
 (
     const volSymmTensorField& A,
     const volTensorField& gradU,
-    const volScalarField& mu
+    const volScalarField& mu,
+    const bool isotropicPart
 ) const
 {
     tmp<volSymmTensorField> tsigma
@@ -116,12 +130,12 @@ Foam::tmp<Foam::volSymmTensorField> Foam::fiberOrientation::stress
     auto fiberStress = [&](const symmTensor& a, const tensor& g, scalar eta)
     {
         const symmTensor D(symm(g));    // symm(gradU) = symm(L)
-        return
-            eta2Ratio_*eta
-           *(
-                fiberClosures::contract(closure_, a, D)
-              - (a && D)/3*symmTensor::I
-            );
+        symmTensor s(fiberClosures::contract(closure_, a, D));
+        if (isotropicPart)
+        {
+            s -= (a && D)/3*symmTensor::I;
+        }
+        return eta2Ratio_*eta*s;
     };
 
     forAll(sigma, celli)

@@ -17,6 +17,11 @@ Description
         sigma_f = eta2 (A4:D - (A:D)/3 I),   eta2 = eta2Ratio eta,
 
     to the paste's (the form physics notes 1.4 fixes for every solver).
+    With eta2/eta ~ 2500 the explicit fiber stress needs stabilising in the
+    momentum equation: both-sides diffusion with the tensor diffusivity
+    eta_s = stabilisation eta2 (A + stabilisationIsotropic I)
+    (fvm::laplacian(eta_s, U) - fvc::laplacian(eta_s, U), zero once the
+    outer iterations converged).
     smcFoam carries A with the SMC (AEqn.H); after each solve A is projected
     onto symmetric, positive semi-definite tensors of unit trace
     (fiberClosures::projectPhysical).
@@ -28,6 +33,8 @@ Usage
     shapeFactor     1;          // xi
     interaction     0;          // CI (0: plain Jeffery)
     eta2Ratio       2490;       // eta2/eta (Shaqfeh-Fredrickson); 0: no fiber stress
+    stabilisation   1;          // optional: both-sides diffusion, eta_s =
+    stabilisationIsotropic 0.1; // stabilisation eta2 (A + this I)
     alphaSmall      1e-6;       // optional: the SMC fraction floor of AEqn.H
     \endverbatim
 
@@ -61,6 +68,8 @@ class fiberOrientation
         scalar CI_;
         scalar eta2Ratio_;
         scalar alphaSmall_;
+        scalar stabilisation_;
+        scalar stabilisationIsotropic_;
 
 
 public:
@@ -89,6 +98,12 @@ public:
         scalar interaction() const { return CI_; }
         scalar eta2Ratio() const { return eta2Ratio_; }
         scalar alphaSmall() const { return alphaSmall_; }
+        scalar stabilisation() const { return stabilisation_; }
+        scalar stabilisationIsotropic() const
+        {
+            return stabilisationIsotropic_;
+        }
+        bool fiberStress() const { return eta2Ratio_ > 0; }
 
         //- DA/Dt in every cell, from OpenFOAM's gradU = fvc::grad(U),
         //  (gradU)_ij = dU_j/dx_i
@@ -102,12 +117,14 @@ public:
         void project(volSymmTensorField& A) const;
 
         //- The fiber stress sigma_f = eta2 (A4:D - (A:D)/3 I) with
-        //  eta2 = eta2Ratio mu, in the cells and on the boundary faces
+        //  eta2 = eta2Ratio mu, in the cells and on the boundary faces;
+        //  without its isotropic part (isotropicPart false) eta2 A4:D
         tmp<volSymmTensorField> stress
         (
             const volSymmTensorField& A,
             const volTensorField& gradU,
-            const volScalarField& mu
+            const volScalarField& mu,
+            const bool isotropicPart = true
         ) const;
 };
 
