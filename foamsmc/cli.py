@@ -135,6 +135,12 @@ def cmd_post(a) -> None:
           + (", results_vs_oned.png, oned/" if not a.no_oned else "") + ", summary.txt")
 
 
+def cmd_export(a) -> None:
+    from foamsmc.foam.export import export
+    for path in export(a.dir, a.format, a.output, a.time):
+        print(f"wrote {path}")
+
+
 # ---------------------------------------------------------------- report
 def cmd_report(a) -> None:
     from foamsmc.characterization.overview import characterization_report
@@ -270,6 +276,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir", type=Path, help="case folder written by build-case")
     p.add_argument("--no-oned", action="store_true", help="skip the 1D model overlay")
     p.set_defaults(func=cmd_post)
+
+    p = sub.add_parser("export", help="fiber orientation per element for structural analysis",
+                       description="Write the orientation tensor A and the fiber volume fraction "
+                                   "of every cell at a write time (default: the latest), for "
+                                   "mapping onto a part mesh: vtu (ParaView) or abaqus (.inp "
+                                   "mesh plus <name>_orientation.csv per element label). SI (m).")
+    p.add_argument("dir", type=Path, help="case folder written by build-case, after its run")
+    p.add_argument("--format", choices=["vtu", "abaqus"], default="vtu")
+    p.add_argument("-o", "--output", type=Path,
+                   help="file to write (default DIR/results/orientation_<time>.vtu|.inp)")
+    p.add_argument("--time", help="write time folder, e.g. 0.5 (default: the latest)")
+    p.set_defaults(func=cmd_export)
 
     # report
     p = sub.add_parser("report", help="characterization report of a material card",

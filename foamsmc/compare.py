@@ -80,7 +80,7 @@ def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     from foamsmc import plots
-    plots.results_figure(list(zip(labels, frames)), case).savefig(outdir / "compare.png", dpi=130)
+    plots.save(plots.results_figure(list(zip(labels, frames)), case), outdir / "compare.png")
     rows = []
     for lab, fr in zip(labels, frames):
         rows.append({"run": lab, **metrics(fr), **(differences(frames[0], fr) if fr is not frames[0] else {})})

@@ -14,6 +14,12 @@ from foamsmc import units  # noqa: E402
 STYLES = ("-", "--", ":", "-.")
 
 
+def save(fig, path) -> None:
+    """Write ``fig`` as a PNG (130 dpi) and close it (long runs make many figures)."""
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
 def results_figure(runs: list[tuple[str, dict]], case=None):
     """Force, sensor pressures and orientation over t_rel, runs side by side (line styles).
 

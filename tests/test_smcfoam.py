@@ -196,7 +196,18 @@ def test_resume_after_the_switch_continues_the_run(tmp_path):
     assert errF < 2e-3 and errh < 1e-7
 
 
-def test_planar_elongation_orientation(tmp_path):
+@pytest.fixture(scope="module")
+def elongation_run(tmp_path_factory):
+    """The frictionless squeeze to a = 1.8 at 20 mm/s (6.1; export)."""
+    case = tiny(*FRICTIONLESS, *ONED_ALIKE, "geometry.stack_length=100 mm",
+                "press.profile=[[10 mm, -20 mm/s], [0 mm, -20 mm/s]]", "output.max_time=100 ms",
+                "numerics.foam.write_interval=50 ms")
+    d = build_case(case, tmp_path_factory.mktemp("smcfoam") / "elongation")
+    run_case(d, progress=False)
+    return d
+
+
+def test_planar_elongation_orientation(elongation_run):
     """Physics notes 6.1 in smcFoam: the frictionless squeeze stretches every SMC element by
     a = h0/h in x and not in y, so that planar isotropic fibers reach A_xx = a/(a + 1) (exact,
     closure-free). The SMC-average A_xx against the exact value, against Python's IBOF
@@ -205,11 +216,8 @@ def test_planar_elongation_orientation(tmp_path):
     from foamsmc.oned import run
     from foamsmc.orientation import jeffery
 
-    case = tiny(*FRICTIONLESS, *ONED_ALIKE, "geometry.stack_length=100 mm",
-                "press.profile=[[10 mm, -20 mm/s], [0 mm, -20 mm/s]]", "output.max_time=100 ms",
-                "numerics.foam.write_interval=50 ms")
-    d = build_case(case, tmp_path / "elongation")
-    run_case(d, progress=False)
+    d = elongation_run
+    case = load_case(d / "case.yaml")
     p = press(d)
     h0, hdot = case.geometry.stack_height, -20e-3
     a = h0 / p["h"]
@@ -267,3 +275,42 @@ def test_squeeze_with_fiber_stress_and_time_step_convergence(tmp_path):
         f"{e:.2e} at dt {dt}" for dt, e in errs.items()))
     assert max(errs.values()) < 0.03
     assert errs["1.25 ms"] < errs["2.5 ms"]
+
+
+def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
+    """foamsmc export: vtu and abaqus files carry, cell by cell, the orientation tensor of the
+    solver's own field file (read independently of VTK's reader), the fiber volume fraction
+    (card value times the SMC fraction) and the mesh of the last write time."""
+    import meshio
+
+    from foamsmc.foam.post import read_internal_field
+
+    d = elongation_run
+    last = "0.1"
+    A_file = read_internal_field(d / last / "A")                  # xx xy xz yy yz zz
+    alpha = read_internal_field(d / last / "alpha.smc")
+    phi_f = load_case(d / "case.yaml").material.fibers.volume_fraction
+
+    assert main(["export", str(d), "-o", str(tmp_path / "a.vtu")]) == 0
+    vtu = meshio.read(tmp_path / "a.vtu")
+    A = vtu.cell_data["A"][0].reshape(-1, 3, 3)
+    assert len(A) == len(A_file) == 240
+    for c, (i, j) in enumerate([(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]):
+        assert A[:, i, j] == pytest.approx(A_file[:, c], abs=1e-6)
+        assert A[:, j, i] == pytest.approx(A_file[:, c], abs=1e-6)
+    assert np.trace(A, axis1=1, axis2=2) == pytest.approx(1, abs=1e-6)
+    phi = vtu.cell_data["fiber_volume_fraction"][0]
+    assert phi == pytest.approx(phi_f * np.clip(alpha, 0, 1), abs=1e-6)
+    assert vtu.points[:, 2].max() == pytest.approx(press(d)["h"][-1], rel=1e-6)   # moved mesh
+
+    assert main(["export", str(d), "--format", "abaqus", "-o", str(tmp_path / "a.inp")]) == 0
+    inp = meshio.read(tmp_path / "a.inp")
+    assert inp.cells[0].type == "hexahedron" and (inp.cells[0].data == vtu.cells[0].data).all()
+    table = np.loadtxt(tmp_path / "a_orientation.csv", delimiter=",", skiprows=2)
+    assert table[:, 0].tolist() == list(range(1, 241))              # element labels
+    assert table[:, 4] == pytest.approx(A_file[:, 0], abs=1e-6)     # A11
+    assert table[:, 9] == pytest.approx(A_file[:, 2], abs=1e-6)     # A13
+    assert table[:, 10] == pytest.approx(phi, abs=1e-9)
+
+    assert main(["export", str(d), "--time", "7"]) == 2             # no such write time
+    assert main(["export", str(tmp_path)]) == 2                     # not a case folder

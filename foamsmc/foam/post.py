@@ -119,8 +119,8 @@ def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
 
 
 def read_internal_field(path: str | Path) -> np.ndarray:
-    """internalField of an ASCII OpenFOAM field file: (N,) scalars or (N, 3) vectors; a
-    uniform value as a 0-d or (3,) array."""
+    """internalField of an ASCII OpenFOAM field file: (N,) scalars, (N, 3) vectors or (N, 6)
+    symmTensors (xx xy xz yy yz zz); a uniform value as a 0-d, (3,) or (6,) array."""
     path = Path(path)
     text = path.read_text()
     m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
@@ -136,10 +136,10 @@ def read_internal_field(path: str | Path) -> np.ndarray:
             break
     body = text[start:start + par.start()]
     vals = np.array(re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", body), dtype=float)
-    width = {"scalar": 1, "vector": 3}.get(m.group(1))
+    width = {"scalar": 1, "vector": 3, "symmTensor": 6}.get(m.group(1))
     if width is None or vals.size != n * width:
         raise InputError(f"expected {n} {m.group(1)} values, read {vals.size}", file=str(path))
-    return vals if width == 1 else vals.reshape(n, 3)
+    return vals if width == 1 else vals.reshape(n, width)
 
 
 def vent_loss(data: dict[str, np.ndarray]) -> float:
@@ -200,15 +200,15 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     fr = frame(data)
     output.write_csv(out / "timeseries.csv", *output.timeseries_rows(fr))
     shown = dict(fr)
-    for k in ("Axx", "Ayy"):                       # not computed by smcFoam yet
+    for k in ("Axx", "Ayy"):                       # press.dat of runs before the orientation
         shown.setdefault(k, np.full_like(fr["t"], np.nan))
     runs = [(f"{case.name} (smcFoam)", shown)]
-    _save(plots.results_figure(runs, case), out / "results.png")
+    plots.save(plots.results_figure(runs, case), out / "results.png")
     if oned:
         from foamsmc.oned import run
         result = run(case, progress=False)
         output.write(result, out / "oned")
-        _save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(result))], case),
+        plots.save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(result))], case),
               out / "results_vs_oned.png")
     text = summary(data, case, d)
     (out / "summary.txt").write_text(text + "\n")
@@ -218,7 +218,3 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     return out
 
 
-def _save(fig, path: Path) -> None:
-    import matplotlib.pyplot as plt
-    fig.savefig(path, dpi=130)
-    plt.close(fig)

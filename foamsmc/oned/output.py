@@ -117,10 +117,10 @@ def write(result: Result, outdir: str | Path, wall_time: float | None = None) ->
                          f"{units.to(r.mold_pressure[j], 'bar'):.5f}", f"{r.Axx[j]:.6f}"])
     write_csv(outdir / "profiles.csv", ["t_rel_requested", "t_rel", "x", "rho", "v", "p_mold", "Axx"], prow)
     from foamsmc import plots
-    plots.results_figure([(result.case.name + " (1D)", fr)], result.case).savefig(
-        outdir / "results.png", dpi=130)
-    plots.breakdown_figure(fr, result.case).savefig(outdir / "force_breakdown.png", dpi=130)
-    plots.profiles_figure(profile_records(result), result).savefig(outdir / "profiles.png", dpi=130)
+    plots.save(plots.results_figure([(result.case.name + " (1D)", fr)], result.case),
+               outdir / "results.png")
+    plots.save(plots.breakdown_figure(fr, result.case), outdir / "force_breakdown.png")
+    plots.save(plots.profiles_figure(profile_records(result), result), outdir / "profiles.png")
     text = summary(result, wall_time)
     (outdir / "summary.txt").write_text(text + "\n")
     return outdir

@@ -3,7 +3,27 @@
 // the press's closing speed hdot (< 0), which powerLawSlip reads as moldSpeed.
 {
     const scalar hOld = h;
+    const scalar hdotOld = hdot;
     hdot = press.speed();
+
+    // A new closing speed (the controller's): the creeping flow and its
+    // pressure scale with the speed, so the outer iterations start from the
+    // last flow scaled rather than from one that no longer fits the molds.
+    // (With the fiber stress the first iteration's force was then 100 times
+    // off, and 60 iterations did not recover it.) PIMPLE entry
+    // scaleFlowWithSpeed, default yes.
+    if
+    (
+        hdotOld != 0 && hdot != hdotOld
+     && pimple.dict().lookupOrDefault("scaleFlowWithSpeed", true)
+    )
+    {
+        const scalar r = hdot/hdotOld;
+        U.primitiveFieldRef() *= r;
+        Uf *= r;
+        p_rgh.primitiveFieldRef() *= r;
+        p == p_rgh + rho*gh;
+    }
     h = hOld + hdot*runTime.deltaTValue();
 
     if (h <= 1e-3*hOld)
