@@ -81,6 +81,7 @@
     // written with the fields at write times (also by writeAndEnd below)
     press.store(pressState);
     pressState.set("smcOut", smcOut);
+    pressState.set("moldSpeed", hdot);
 
     if (press.switched() && press.speed() != hdot)
     {
