@@ -27,4 +27,17 @@ runTime.setDeltaT
     false
 );
 
+// Land on endTime: Time::run() ends a run within half a step of it, so a
+// run could stop short of its endTime (and a restart then drifts off the
+// write times). Over the last two steps, equal steps to endTime.
+{
+    const scalar remaining = runTime.endTime().value() - runTime.value();
+    const scalar dt = runTime.deltaTValue();
+    if (remaining > 1e-9*dt && remaining < 2*dt)
+    {
+        const scalar n = std::ceil(remaining/dt - 1e-9);
+        runTime.setDeltaT(remaining/n, false);
+    }
+}
+
 Info<< "deltaT = " <<  runTime.deltaTValue() << endl;
