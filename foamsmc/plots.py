@@ -20,6 +20,33 @@ def save(fig, path) -> None:
     plt.close(fig)
 
 
+def orientation_field_figure(centroids, A, alpha, title: str = ""):
+    """The fiber orientation along the strip at one time: the SMC-weighted averages of A_xx,
+    A_yy and A_zz over each column of cells (top) and A_xx over x-z where there is SMC
+    (bottom).  ``centroids`` (n, 3) in m, ``A`` (n, 3, 3), ``alpha`` (n,)."""
+    x, z = centroids[:, 0] * 1e3, centroids[:, 2] * 1e3
+    cols, col = np.unique(np.round(x, 6), return_inverse=True)
+    w = np.bincount(col, alpha)
+    smc = w / np.bincount(col) > 0.5
+    fig, ax = plt.subplots(2, 1, figsize=(11, 6.5), layout="constrained", sharex=True)
+    for (i, name), c in zip(((0, "A_xx"), (1, "A_yy"), (2, "A_zz")), ("C0", "C1", "C2")):
+        mean = np.bincount(col, alpha * A[:, i, i]) / np.where(w > 0, w, 1)
+        ax[0].plot(cols[smc], mean[smc], ".-", color=c, ms=3, label=name)
+    ax[0].set(ylabel="orientation (through the gap)", ylim=(0, 1),
+              title="fiber orientation where the SMC is (column average, weighted by the SMC)")
+    ax[0].grid(True, alpha=0.3)
+    ax[0].legend(fontsize=8)
+    import matplotlib.tri as mtri
+    tri = mtri.Triangulation(x, z)
+    tri.set_mask(alpha[tri.triangles].mean(axis=1) < 0.5)       # the air left blank
+    pc = ax[1].tripcolor(tri, A[:, 0, 0], shading="gouraud", cmap="viridis", vmin=0, vmax=1)
+    fig.colorbar(pc, ax=ax[1], label="A_xx")
+    ax[1].set(xlabel="x (mm)", ylabel="z (mm)", title="A_xx in the SMC")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig
+
+
 def results_figure(runs: list[tuple[str, dict]], case=None):
     """Force, sensor pressures and orientation over t_rel, runs side by side (line styles).
 

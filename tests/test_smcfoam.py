@@ -143,7 +143,7 @@ def test_pipeline_results_match_the_oned_model(friction_run):
         worst[k] = np.abs(ts[k][sel] / ref - 1).max()
     print("\nsmcFoam against the 1D model: " + ", ".join(f"{k} {v:.2e}" for k, v in worst.items()))
     assert max(worst.values()) < 0.03
-    for f in ("results.png", "results_vs_oned.png", "summary.txt"):
+    for f in ("results.png", "results_vs_oned.png", "summary.txt", "orientation.png"):
         assert (friction_run / "results" / f).is_file()
     # ParaView: the write times with the fields
     assert {"U", "p", "T", "alpha.smc"} <= {f.name for f in (friction_run / "0.05").iterdir()}

@@ -183,7 +183,8 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     """Write DIR/results/ from DIR/postProcessing/press.dat; returns the results folder.
 
     ``oned``: also run the 1D model of the case stored at build time (DIR/case.yaml) into
-    results/oned/ and draw both in results_vs_oned.png.  Warns (VentLossWarning) if the
+    results/oned/ and draw both in results_vs_oned.png.  orientation.png shows the fiber
+    orientation along the strip at the last write time.  Warns (VentLossWarning) if the
     SMC lost through the vent reaches :data:`MAX_VENT_LOSS` of the initial mass.
     """
     from foamsmc import plots
@@ -204,6 +205,14 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
         shown.setdefault(k, np.full_like(fr["t"], np.nan))
     runs = [(f"{case.name} (smcFoam)", shown)]
     plots.save(plots.results_figure(runs, case), out / "results.png")
+    from foamsmc.foam.export import read_orientation, write_times
+    if write_times(d):                             # the last write time's orientation field
+        mesh = read_orientation(d)
+        centroids = mesh.points[mesh.cells[0].data].mean(axis=1)
+        t = mesh.field_data["time"][0]
+        plots.save(plots.orientation_field_figure(
+            centroids, mesh.cell_data["A"][0], mesh.cell_data["alpha.smc"][0],
+            f"{case.name} (smcFoam) at t = {t:g} s"), out / "orientation.png")
     if oned:
         from foamsmc.oned import run
         result = run(case, progress=False)
