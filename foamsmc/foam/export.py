@@ -32,8 +32,12 @@ _VTK_HEXAHEDRON = 12
 
 
 def write_times(case_dir: Path) -> list[str]:
-    """The time folders of a case that hold the orientation field A, by time."""
-    found = [p.name for p in case_dir.iterdir() if p.is_dir() and (p / "A").is_file()]
+    """The time folders of a meshed case that hold the fields A and alpha.smc, by time."""
+    case_dir = Path(case_dir)
+    if not (case_dir / "constant" / "polyMesh" / "owner").is_file():
+        return []
+    found = [p.name for p in case_dir.iterdir()
+             if p.is_dir() and (p / "A").is_file() and (p / "alpha.smc").is_file()]
     numeric = []
     for name in found:
         try:
@@ -55,13 +59,13 @@ def read_orientation(case_dir: str | Path, time: str | None = None):
                          file=str(d))
     times = write_times(d)
     if not times:
-        raise InputError("no write time with the orientation field A: run the case first "
-                         "(foamsmc run)", file=str(d))
+        raise InputError("no mesh or no write time with the fields A and alpha.smc: run the "
+                         "case first (foamsmc run)", file=str(d))
     if time is None:
         time = times[-1]
     elif time not in times:
-        raise InputError(f"no write time {time!r} with A; the case has {', '.join(times)}",
-                         file=str(d))
+        raise InputError(f"no write time {time!r} with A and alpha.smc; the case has "
+                         f"{', '.join(times)}", file=str(d))
     foam = d / "case.foam"
     foam.touch(exist_ok=True)
     reader = pv.OpenFOAMReader(str(foam))
