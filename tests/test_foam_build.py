@@ -361,3 +361,62 @@ def test_run_follows_the_solver_resumes_and_reports_failures(tmp_path, monkeypat
     msg = str(e.value)
     assert "fakeSmcFoam failed" in msg and "FOAM FATAL ERROR: fake failure at t = 0.3" in msg
     assert len(msg.splitlines()) <= 31
+
+
+# --------------------------------------------------------------------------- orientation file
+
+def _orientation_csv(path: Path, points: np.ndarray, A: np.ndarray) -> None:
+    rows = [[*p, a[0, 0], a[1, 1], a[2, 2], a[0, 1], a[1, 2], a[0, 2]] for p, a in zip(points, A)]
+    with path.open("w", newline="") as fh:
+        fh.write("# orientation tensors at points (m)\n")
+        w = csv.writer(fh)
+        w.writerow(["x", "y", "z", "A11", "A22", "A33", "A12", "A23", "A13"])
+        w.writerows(rows)
+
+
+@needs_openfoam
+def test_initial_orientation_from_a_file(meshed, tmp_path):
+    """fibers.initial_orientation = a CSV of tensors at points: each cell of 0/A holds the
+    tensor of its nearest point (checked against blockMesh's own cell centres, by brute force),
+    projected onto a physical tensor; the file goes into the case folder and its case.yaml."""
+    rng = np.random.default_rng(1)
+    pts = np.column_stack([rng.uniform(0, 0.9, 60), np.zeros(60), rng.uniform(0, 4.5e-3, 60)])
+    a = rng.uniform(0.5, 0.95, 60)                     # in-plane, varying along the strip
+    A = np.zeros((60, 3, 3))
+    A[:, 0, 0], A[:, 1, 1] = a, 1 - a
+    A[0] = np.diag([0.6, 0.41, -0.01])                 # slightly negative A_zz: projected
+    csv_path = tmp_path / "orientation.csv"
+    _orientation_csv(csv_path, pts, A)
+    case = load_case(CASE, COARSE + [f"fibers.initial_orientation={csv_path}"])
+    d = build_case(case, tmp_path / "case")
+    got = read_internal_field(d / "0" / "A")                       # xx xy xz yy yz zz
+    C = read_internal_field(meshed / "0" / "C")
+    nearest = np.argmin(((C[:, None, :] - pts[None, :, :]) ** 2).sum(-1), axis=1)
+    assert len(got) == len(C) and len(set(nearest)) > 10
+    expect = A[nearest]
+    fix = nearest == 0
+    expect[fix] = np.diag([0.6, 0.41, 0.0]) / 1.01
+    assert got[:, 0] == pytest.approx(expect[:, 0, 0], abs=1e-9)
+    assert got[:, 3] == pytest.approx(expect[:, 1, 1], abs=1e-9)
+    assert got[:, 5] == pytest.approx(expect[:, 2, 2], abs=1e-9)
+    assert (d / "constant" / "initialOrientation.csv").is_file()
+    again = load_case(d / "case.yaml")                             # the copy finds its file
+    assert Path(again.fibers.initial_orientation) == (d / "constant" / "initialOrientation.csv").resolve()
+
+
+def test_bad_orientation_file_fails_before_anything_is_written(tmp_path, capsys):
+    out = tmp_path / "never"
+    assert main(["build-case", str(CASE), "-o", str(out),
+                 "--set", "fibers.initial_orientation=missing.csv"]) == 2
+    assert "fibers.initial_orientation" in capsys.readouterr().err and not out.exists()
+    bad = tmp_path / "bad.csv"
+    _orientation_csv(bad, np.zeros((2, 3)), np.array([np.eye(3), np.eye(3) / 3]))   # trace 3
+    assert main(["build-case", str(CASE), "-o", str(out),
+                 "--set", f"fibers.initial_orientation={bad}"]) == 2
+    err = capsys.readouterr().err
+    assert "bad.csv" in err and "trace" in err and not out.exists()
+    with pytest.raises(InputError, match="1D model starts from planar isotropic"):
+        from foamsmc.oned import run
+        good = tmp_path / "good.csv"
+        _orientation_csv(good, np.zeros((1, 3)), np.array([np.diag([0.5, 0.5, 0])]))
+        run(load_case(CASE, [f"fibers.initial_orientation={good}"]), progress=False)

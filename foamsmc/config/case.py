@@ -101,10 +101,31 @@ class Press(Strict):
         return v
 
 
-class Fibers(Strict):
-    """The fibers' state in the stack (their material data are on the card)."""
+#: Columns of an initial-orientation file (m; the per-element CSV foamsmc export writes).
+ORIENTATION_COLUMNS = ["x", "y", "z", "A11", "A22", "A33", "A12", "A23", "A13"]
 
-    initial_orientation: Literal["planar_isotropic"] = "planar_isotropic"
+
+class Fibers(Strict):
+    """The fibers' state in the stack (their material data are on the card).
+
+    ``initial_orientation``: ``planar_isotropic`` (A = diag(1/2, 1/2, 0)), or a CSV file of
+    orientation tensors at points (columns :data:`ORIENTATION_COLUMNS`, relative to the case
+    file), mapped to each smcFoam cell from its nearest point (the 1D model starts planar
+    isotropic only)."""
+
+    initial_orientation: str = "planar_isotropic"
+
+    @pydantic.field_validator("initial_orientation")
+    @classmethod
+    def _orientation_source(cls, v):
+        if v == "planar_isotropic":
+            return v
+        if not v.endswith(".csv"):
+            raise ValueError(f"expected planar_isotropic or a .csv file of orientation tensors "
+                             f"(columns {', '.join(ORIENTATION_COLUMNS)}), got {v!r}")
+        if not Path(v).is_file():
+            raise ValueError(f"no such file {v}")
+        return v
 
 
 class OneD(Strict):
@@ -212,6 +233,11 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
         doc.data["material"] = card_doc.data
         card_dir = card.parent
     doc = doc.override(overrides)
+    fibers = doc.data.get("fibers")
+    if isinstance(fibers, dict) and isinstance(fibers.get("initial_orientation"), str):
+        v = fibers["initial_orientation"]
+        if v.endswith(".csv") and not Path(v).is_absolute():     # relative to the case file
+            fibers["initial_orientation"] = str((base / v).resolve())
     case = doc.validate(Case, base=card_dir)
     case.material._card_dir = card_dir
     case._file = str(path)

@@ -32,9 +32,12 @@ FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "syst
          "constant/pressProperties", "constant/orientationProperties",
          "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "0/A", "Allrun")
 
-#: Initial orientation tensors by name (case key fibers.initial_orientation), as
-#: OpenFOAM's symmTensor components (xx xy xz yy yz zz): the stack's plane is x-y.
-INITIAL_ORIENTATION = {"planar_isotropic": (0.5, 0, 0, 0.5, 0, 0)}
+#: Planar isotropic orientation as OpenFOAM's symmTensor components (xx xy xz yy yz zz):
+#: the stack's plane is x-y.
+PLANAR_ISOTROPIC = (0.5, 0, 0, 0.5, 0, 0)
+
+#: Where build-case keeps a case's initial-orientation file.
+ORIENTATION_FILE = "constant/initialOrientation.csv"
 
 #: Air displaced by the stack (SI): density, specific heat, conductivity.
 AIR = {"rho": 1.2, "Cp": 1005.0, "kappa": 0.026}
@@ -193,6 +196,43 @@ def initial_temperature(case: Case, mesh: Mesh | None = None) -> np.ndarray:
     return np.where(stack, stack_temperature(case)[layers], case.process.initial_temperature)
 
 
+def initial_orientation(case: Case, mesh: Mesh | None = None) -> np.ndarray | None:
+    """A of every cell (N, 6: xx xy xz yy yz zz) from the case's orientation file, the
+    nearest point's tensor projected onto a physical one; None for planar isotropic."""
+    from scipy.spatial import cKDTree
+
+    from foamsmc.config.case import ORIENTATION_COLUMNS
+    from foamsmc.orientation.jeffery import project_physical
+    from foamsmc.tables import read_csv
+
+    source = case.fibers.initial_orientation
+    if source == "planar_isotropic":
+        return None
+    t = read_csv(source, ORIENTATION_COLUMNS)
+    if len(t["x"]) == 0:
+        raise InputError("no rows", file=source)
+    A = np.empty((len(t["x"]), 3, 3))
+    for name, (i, j) in zip(ORIENTATION_COLUMNS[3:], [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2),
+                                                        (0, 2)]):
+        A[:, i, j] = A[:, j, i] = t[name]
+    traces = np.trace(A, axis1=1, axis2=2)
+    if np.any(np.abs(traces - 1) > 0.05):
+        k = int(np.argmax(np.abs(traces - 1)))
+        raise InputError(f"row {k + 1}: trace of A is {traces[k]:.4g}, expected 1 (an "
+                         "orientation tensor)", file=source)
+    points = np.column_stack([t["x"], t["y"], t["z"]])
+    centres, _ = (mesh or Mesh.from_case(case)).cells()
+    _, nearest = cKDTree(points).query(centres)
+    A = project_physical(A[nearest])
+    return np.column_stack([A[:, 0, 0], A[:, 0, 1], A[:, 0, 2], A[:, 1, 1], A[:, 1, 2],
+                            A[:, 2, 2]])
+
+
+def _symm_tensor_list(values: np.ndarray) -> str:
+    return (f"nonuniform List<symmTensor>\n{len(values)}\n(\n"
+            + "\n".join(vec(v) for v in values) + "\n)\n")
+
+
 def _scalar_list(values: np.ndarray) -> str:
     return (f"nonuniform List<scalar>\n{len(values)}\n(\n"
             + "\n".join(num(v) for v in values) + "\n)\n")
@@ -219,6 +259,15 @@ def _check_names(case: Case) -> None:
             raise InputError("sensor names must be words of letters, digits and _ (they name "
                              "dictionary entries and press.dat columns)", file=case.file,
                              key=f"geometry.sensors.{name}")
+
+
+def _orientation_entries(case: Case, mesh: Mesh) -> dict[str, str]:
+    A = initial_orientation(case, mesh)
+    if A is None:
+        return {"initialOrientation": "planar isotropic",
+                "AInternalField": f"uniform {vec(PLANAR_ISOTROPIC)}"}
+    return {"initialOrientation": f"from {ORIENTATION_FILE}, nearest point per cell",
+            "AInternalField": _symm_tensor_list(A)}
 
 
 def render(case: Case) -> dict[str, str]:
@@ -259,8 +308,7 @@ def render(case: Case) -> dict[str, str]:
         "T0": num(p.initial_temperature), "Tmold": num(p.mold_temperature),
         "conductance": num(th.gap_conductance), "preheat": num(p.preheat_time),
         "internalField": _scalar_list(initial_temperature(case, mesh)),
-        "initialOrientation": case.fibers.initial_orientation.replace("_", " "),
-        "AInternalField": f"uniform {vec(INITIAL_ORIENTATION[case.fibers.initial_orientation])}",
+        **_orientation_entries(case, mesh),
         "closure": m.fibers.closure, "shapeFactor": num(m.fibers.shape_factor),
         "interaction": num(m.fibers.interaction), "eta2Ratio": num(m.fibers.eta2_ratio),
     }
@@ -293,7 +341,12 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(text)
         (tmp / "Allrun").chmod(0o755)
-        write_case(case, tmp / "case.yaml")
+        stored = case
+        if case.fibers.initial_orientation != "planar_isotropic":   # kept with the case
+            shutil.copyfile(case.fibers.initial_orientation, tmp / ORIENTATION_FILE)
+            stored = case.model_copy(update={"fibers": case.fibers.model_copy(
+                update={"initial_orientation": ORIENTATION_FILE})})
+        write_case(stored, tmp / "case.yaml")
         (tmp / "case.foam").touch()
         if outdir.exists():
             shutil.rmtree(outdir)

@@ -308,4 +308,9 @@ def _progress(enabled: bool, total: float):
 
 def run(case, progress: bool = True) -> Result:
     """Solve the 1D model of ``case`` from first contact to ``end_after_switch``."""
+    if case.fibers.initial_orientation != "planar_isotropic":
+        from foamsmc.errors import InputError
+        raise InputError("the 1D model starts from planar isotropic fibers; an orientation "
+                         "file is for smcFoam (foamsmc build-case)", file=case.file,
+                         key="fibers.initial_orientation")
     return OneDSolver(case, progress).run()
