@@ -183,6 +183,28 @@ class Foam(Strict):
         return math.floor(self.cells_z * self.vent_fraction + 0.5)
 
 
+class Bundles(Strict):
+    """Fiber bundles resolved one by one (physics notes 5): chains of straight segments in the
+    stack, from the card's bundle length, cross-section and fiber volume fraction.
+
+    The stack is ``sheets`` sheets of equal height; the bundles of the sheets in ``tagged``
+    (1 = the bottom one) are tagged, like the paper's coloured centre sheet.  ``seed`` makes a
+    population reproducible."""
+
+    segment_length: Q("length", gt=0) = 2.5e-3
+    sheets: int = pydantic.Field(default=4, ge=1)
+    tagged: list[int] = []
+    seed: int = 0
+
+    @pydantic.model_validator(mode="after")
+    def _tags(self):
+        bad = [k for k in self.tagged if not 1 <= k <= self.sheets]
+        if bad:
+            raise ValueError(f"tagged sheets {bad} are not among the {self.sheets} sheets "
+                             f"(1 = the bottom one)")
+        return self
+
+
 class Numerics(Strict):
     oned: OneD = OneD()
     foam: Foam = Foam()
@@ -202,6 +224,7 @@ class Case(Strict):
     process: Process
     press: Press
     fibers: Fibers = Fibers()
+    bundles: Optional[Bundles] = None          # resolved bundles (issue 6); off unless given
     numerics: Numerics = Numerics()
     output: Output = Output()
     _file: str | None = pydantic.PrivateAttr(default=None)
@@ -212,6 +235,12 @@ class Case(Strict):
         if self.press.profile[0][0] < h0:
             raise ValueError(f"press.profile starts at a gap of {self.press.profile[0][0] * 1e3:g} "
                              f"mm, below the stack height {h0 * 1e3:g} mm: the mold must start open")
+        if self.bundles is not None:
+            n = self.material.fibers.length / self.bundles.segment_length
+            if abs(n - round(n)) > 1e-6 or round(n) < 1:
+                raise ValueError(f"bundles.segment_length {self.bundles.segment_length * 1e3:g} "
+                                 f"mm does not divide the bundle length "
+                                 f"{self.material.fibers.length * 1e3:g} mm of the card")
         return self
 
     @property
@@ -261,6 +290,8 @@ def case_document(case: Case) -> dict:
             if value is None:
                 return None
             s = next(b for b in s["anyOf"] if b.get("type") != "null")
+            while "$ref" in s:                      # an optional model
+                s = defs[s["$ref"].rsplit("/", 1)[-1]]
         dim = s.get("description") if s.get("type") == "string" else None
         if dim in units.SI and isinstance(value, float):
             return value if dim == "dimensionless" else f"{value!r} {units.SI[dim]}"

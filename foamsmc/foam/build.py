@@ -36,6 +36,9 @@ FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "syst
 #: the stack's plane is x-y.
 PLANAR_ISOTROPIC = (0.5, 0, 0, 0.5, 0, 0)
 
+#: The initial bundle population of a case with a ``bundles`` section (and bundles.vtu).
+BUNDLES_FILE = "constant/bundles.csv"
+
 #: Where build-case keeps a case's initial-orientation file.
 ORIENTATION_FILE = "constant/initialOrientation.csv"
 
@@ -347,6 +350,11 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
             stored = case.model_copy(update={"fibers": case.fibers.model_copy(
                 update={"initial_orientation": ORIENTATION_FILE})})
         write_case(stored, tmp / "case.yaml")
+        if case.bundles is not None:             # the initial bundles (issue 6)
+            from foamsmc.bundles import generation
+            population = generation.from_case(case)
+            generation.write_csv(population, tmp / BUNDLES_FILE)
+            generation.write_vtu(population, tmp / "bundles.vtu")
         (tmp / "case.foam").touch()
         if outdir.exists():
             shutil.rmtree(outdir)
