@@ -47,6 +47,29 @@ def orientation_field_figure(centroids, A, alpha, title: str = ""):
     return fig
 
 
+def bundles_top_view(bundles, title: str = ""):
+    """Top view (x-y) of a bundle population: tagged bundles coloured by sheet, the others
+    faint, like the paper's picture of the coloured centre sheet."""
+    from matplotlib.collections import LineCollection
+
+    inner = np.ones(len(bundles.nodes) - 1, dtype=bool)
+    inner[bundles.start[1:-1] - 1] = False
+    segs = np.stack([bundles.nodes[:-1], bundles.nodes[1:]], axis=1)[inner][:, :, :2] * 1e3
+    which = bundles.segment_bundle()
+    tagged = bundles.tagged[which]
+    fig, ax = plt.subplots(figsize=(11, 3.2), layout="constrained")
+    thin = min(0.6, 40 / np.sqrt(max(bundles.count, 1)))          # dense populations stay legible
+    ax.add_collection(LineCollection(segs[~tagged], colors="0.85", linewidths=0.5 * thin))
+    sheets = bundles.sheet[which][tagged]
+    colors = [f"C{(k - 1) % 10}" for k in sheets]
+    ax.add_collection(LineCollection(segs[tagged], colors=colors, linewidths=thin))
+    ax.autoscale()
+    ax.set_aspect("equal")
+    ax.set(xlabel="x (mm)", ylabel="y (mm)",
+           title=title or f"{bundles.count} bundles, {int(bundles.tagged.sum())} tagged")
+    return fig
+
+
 def results_figure(runs: list[tuple[str, dict]], case=None):
     """Force, sensor pressures and orientation over t_rel, runs side by side (line styles).
 

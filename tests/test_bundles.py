@@ -100,8 +100,45 @@ def test_build_case_writes_the_bundles(tmp_path, capsys):
     assert rows[:, 2:5] == pytest.approx(expect.nodes, abs=1e-10)          # m, 10 digits
     grid = pv.read(d / "bundles.vtu")
     assert grid.n_cells == len(expect.segments()) and set(grid.cell_data["sheet"]) <= {1, 2, 3, 4}
+    assert (d / "bundles_top.png").stat().st_size > 10000
     with pytest.raises(InputError, match="does not divide"):
         load_case(CASE, ["bundles.segment_length=3 mm"])
     assert main(["build-case", str(CASE), "-o", str(tmp_path / "no"), "--set",
                  "bundles.tagged=[5]"]) == 2
     assert "bundles" in capsys.readouterr().err and not (tmp_path / "no").exists()
+
+
+def test_mesh_locates_its_own_cells():
+    from foamsmc.foam.build import Mesh
+
+    mesh = Mesh.from_case(load_case(CASE, ["numerics.foam.cells_x=16", "numerics.foam.cells_z=4"]))
+    centres, _ = mesh.cells()
+    assert (mesh.locate(centres) == np.arange(len(centres))).all()
+    assert (mesh.locate(np.array([[-1e-3, 0, 1e-3], [0.1, 0, 5e-3], [0.1, 0.03, 1e-3]])) == -1).all()
+    assert mesh.volumes().sum() == pytest.approx(0.8 * 0.05 * 4.5e-3)
+
+
+def test_cell_fields_of_the_bundles():
+    """One bundle along x in the bottom cells: A = e_x e_x there, the fiber volume fraction
+    its volume over the cells'; a whole population: the fields add up to its volume and its
+    length-weighted orientation tensor."""
+    from foamsmc.bundles import Bundles
+    from foamsmc.bundles.fields import cell_fields
+    from foamsmc.foam.build import Mesh
+
+    mesh = Mesh.from_case(load_case(CASE, ["numerics.foam.cells_x=16", "numerics.foam.cells_z=4"]))
+    x = np.linspace(0.01, 0.035, 11)                                  # 10 segments of 2.5 mm
+    one = Bundles(np.column_stack([x, np.zeros(11), np.full(11, 0.5e-3)]), np.array([0, 11]),
+                  np.array([1]), np.array([False]), 0.03e-6)
+    A, phi = cell_fields(one, mesh)
+    cell = mesh.locate(np.array([[0.02, 0, 0.5e-3]]))[0]
+    assert A[cell] == pytest.approx(np.diag([1.0, 0, 0]))
+    assert phi[cell] == pytest.approx(0.03e-6 * 0.025 / mesh.volumes()[cell])
+    assert np.count_nonzero(phi) == 1
+    b = generate(0.6, 0.05, 4.5e-3, **CARD, seed=2)
+    A, phi = cell_fields(b, mesh)
+    assert (phi * mesh.volumes()).sum() == pytest.approx(b.fiber_volume(), rel=1e-12)
+    w = phi * mesh.volumes()
+    assert np.einsum("c,cij->ij", w, A) / w.sum() == pytest.approx(b.orientation_tensor(), abs=1e-12)
+    stack = np.flatnonzero(phi > 0)
+    assert phi[stack].mean() == pytest.approx(0.23, rel=0.05)         # uniform in the stack

@@ -138,6 +138,44 @@ class Mesh:
             layers.append(K.ravel())
         return np.concatenate(centres), np.concatenate(layers)
 
+    def volumes(self) -> np.ndarray:
+        """Cell volumes (N,) in m^3, in blockMesh's cell order."""
+        dy = (self.ys[1] - self.ys[0]) / self.ny
+        vol = []
+        for i, k in self.blocks:
+            dx = (self.xs[i + 1] - self.xs[i]) / self.nx[i]
+            dz = (self.zs[k + 1] - self.zs[k]) / self.nz[k]
+            vol.append(np.full(self.nx[i] * self.ny * self.nz[k], dx * dy * dz))
+        return np.concatenate(vol)
+
+    def locate(self, points: np.ndarray) -> np.ndarray:
+        """The cell (blockMesh's order) holding each point (M, 3), -1 outside the mesh."""
+        points = np.atleast_2d(points)
+
+        def axis(edges, counts, c):
+            """Block and cell within it along one axis; -1 outside."""
+            b = np.searchsorted(edges, c, side="right") - 1
+            b = np.where(c == edges[-1], len(counts) - 1, b)            # the far face
+            ok = (b >= 0) & (b < len(counts))
+            bb = np.clip(b, 0, len(counts) - 1)
+            lo, hi = np.asarray(edges)[bb], np.asarray(edges)[bb + 1]
+            n = np.asarray(counts)[bb]
+            cell = np.minimum(((c - lo) / (hi - lo) * n).astype(int), n - 1)
+            return np.where(ok, bb, -1), cell
+
+        bx, lx = axis(self.xs, self.nx, points[:, 0])
+        by, ly = axis(self.ys, (self.ny,), points[:, 1])
+        bz, lz = axis(self.zs, self.nz, points[:, 2])
+        first = {}
+        total = 0
+        for i, k in self.blocks:
+            first[i, k] = total
+            total += self.nx[i] * self.ny * self.nz[k]
+        offset = np.array([first.get((i, k), 0) for i, k in zip(bx, bz)], dtype=int)
+        nxb = np.asarray(self.nx)[np.clip(bx, 0, None)]
+        index = offset + lx + nxb * (ly + self.ny * lz)
+        return np.where((bx >= 0) & (by >= 0) & (bz >= 0), index, -1)
+
     def block_mesh_entries(self) -> dict[str, str]:
         """The vertices, blocks and boundary of blockMeshDict."""
         verts = [f"    {vec((x, y, z))}    // {self._vertex(i, j, k)}"
@@ -355,6 +393,10 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
             population = generation.from_case(case)
             generation.write_csv(population, tmp / BUNDLES_FILE)
             generation.write_vtu(population, tmp / "bundles.vtu")
+            from foamsmc import plots
+            plots.save(plots.bundles_top_view(population, f"{case.name}: {population.count} "
+                                              f"bundles, tagged sheets {case.bundles.tagged}"),
+                       tmp / "bundles_top.png")
         (tmp / "case.foam").touch()
         if outdir.exists():
             shutil.rmtree(outdir)
