@@ -11,7 +11,10 @@
 // projected onto physical tensors (trace 1, PSD).
 {
     const volTensorField gradU(fvc::grad(U));
-    const dimensionedScalar alphaSmallByDt(orientation.alphaSmall()/runTime.deltaT());
+    const dimensionedScalar alphaSmallByDt
+    (
+        orientation.alphaSmall()/runTime.deltaT()
+    );
 
     fvSymmTensorMatrix AEqn
     (

@@ -72,8 +72,9 @@ List<labelList> sensorFaces(press.sensorNames().size());
 // SMC mass that left through the vent (scaled to the tool width)
 scalar smcOut = 0;
 
-// The controller's state, smcOut and the mold speed at write times (<time>/uniform), so that
-// a run started from a written time continues where it was
+// The controller's state, smcOut and the mold speed at write times
+// (<time>/uniform), so that a run started from a written time continues
+// where it was
 IOdictionary pressState
 (
     IOobject
@@ -93,7 +94,7 @@ if (restart)
 {
     press.restore(pressState);
     smcOut = pressState.get<scalar>("smcOut");
-    hdot = pressState.get<scalar>("moldSpeed");     // the last step's (moveMold.H)
+    hdot = pressState.get<scalar>("moldSpeed");     // the last step's
 }
 
 // postProcessing/press.dat: one line per time step; a restart appends (the

@@ -196,7 +196,8 @@ Foam::vector Foam::fiberClosures::spectrum(const symmTensor& A)
     }
 
     const scalar p = Foam::sqrt(p2/6);
-    const scalar r = max(min(det((A - q*symmTensor::I)/p)/2, scalar(1)), scalar(-1));
+    const scalar r =
+        max(min(det((A - q*symmTensor::I)/p)/2, scalar(1)), scalar(-1));
     const scalar phi = Foam::acos(r)/3;
 
     const scalar l3 = q + 2*p*Foam::cos(phi);

@@ -99,7 +99,8 @@ vector eigenDirection(const symmTensor& A, const scalar lambda);
 
 //- The nearest physical orientation tensor by spectrum: negative
 //  eigenvalues clipped to 0, eigenvalues rescaled to sum 1; a valid A (no
-//  eigenvalue below -1e-8) is returned as A/tr(A) (foamsmc/orientation/jeffery.py:project_physical)
+//  eigenvalue below -1e-8) is returned as A/tr(A)
+//  (foamsmc/orientation/jeffery.py:project_physical)
 symmTensor projectPhysical(const symmTensor& A);
 
 } // End namespace fiberClosures

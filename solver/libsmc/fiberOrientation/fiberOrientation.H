@@ -32,7 +32,7 @@ Usage
     closure         ibof;       // linear | quadratic | hybrid | ibof
     shapeFactor     1;          // xi
     interaction     0;          // CI (0: plain Jeffery)
-    eta2Ratio       2490;       // eta2/eta (Shaqfeh-Fredrickson); 0: no fiber stress
+    eta2Ratio       2490;       // eta2/eta (Shaqfeh-Fredrickson); 0: none
     stabilisation   1;          // optional: both-sides diffusion, eta_s =
     stabilisationIsotropic 0.1; // stabilisation eta2 (A + this I)
     alphaSmall      1e-6;       // optional: the SMC fraction floor of AEqn.H
