@@ -52,9 +52,7 @@ def bundles_top_view(bundles, title: str = ""):
     faint, like the paper's picture of the coloured centre sheet."""
     from matplotlib.collections import LineCollection
 
-    inner = np.ones(len(bundles.nodes) - 1, dtype=bool)
-    inner[bundles.start[1:-1] - 1] = False
-    segs = np.stack([bundles.nodes[:-1], bundles.nodes[1:]], axis=1)[inner][:, :, :2] * 1e3
+    segs = bundles.segment_ends()[:, :, :2] * 1e3
     which = bundles.segment_bundle()
     tagged = bundles.tagged[which]
     fig, ax = plt.subplots(figsize=(11, 3.2), layout="constrained")

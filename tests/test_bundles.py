@@ -18,12 +18,6 @@ CARD = dict(bundle_length=25e-3, segment_length=2.5e-3, area=0.03e-6, volume_fra
 STACK = (0.2, 0.05, 4.5e-3)                       # x, y, z extent (m)
 
 
-def midpoints(b):
-    inner = np.ones(len(b.nodes) - 1, dtype=bool)
-    inner[b.start[1:-1] - 1] = False
-    return (0.5 * (b.nodes[1:] + b.nodes[:-1]))[inner]
-
-
 @pytest.fixture(scope="module")
 def population():
     return generate(*STACK, **CARD, sheets=4, tagged=[2], seed=3)
@@ -35,7 +29,7 @@ def test_fiber_volume_and_geometry(population):
     seg = np.linalg.norm(b.segments(), axis=1)
     assert seg == pytest.approx(2.5e-3, rel=1e-12)                 # every segment 2.5 mm
     assert 0 <= b.fiber_volume() - 0.23 * V <= CARD["area"] * CARD["bundle_length"]
-    m = midpoints(b)
+    m = b.midpoints()
     assert m[:, 0].min() >= 0 and m[:, 0].max() <= L and np.abs(m[:, 1]).max() <= W / 2
     R = np.sqrt(CARD["area"] / np.pi)
     assert b.nodes[:, 2].min() >= R and b.nodes[:, 2].max() <= H - R

@@ -11,10 +11,7 @@ def cell_fields(bundles, mesh) -> tuple[np.ndarray, np.ndarray]:
     """(A (N, 3, 3), fiber volume fraction (N,)) on ``mesh`` (foamsmc.foam.build.Mesh),
     cells in blockMesh's order; segments outside the mesh are left out."""
     d = bundles.segments()
-    inner = np.ones(len(bundles.nodes) - 1, dtype=bool)
-    inner[bundles.start[1:-1] - 1] = False
-    mid = (0.5 * (bundles.nodes[1:] + bundles.nodes[:-1]))[inner]
-    cell = mesh.locate(mid)
+    cell = mesh.locate(bundles.midpoints())
     keep = cell >= 0
     d, cell = d[keep], cell[keep]
     lengths = np.linalg.norm(d, axis=1)

@@ -32,12 +32,26 @@ class Bundles:
     def count(self) -> int:
         return len(self.start) - 1
 
-    def segments(self) -> np.ndarray:
-        """Segment vectors (S, 3), bundle by bundle (no segment joins two bundles)."""
-        d = np.diff(self.nodes, axis=0)
-        inner = np.ones(len(d), dtype=bool)
+    def segment_nodes(self) -> np.ndarray:
+        """Node indices (S, 2) of every segment, bundle by bundle (no segment joins two
+        bundles)."""
+        first = np.arange(len(self.nodes) - 1)
+        inner = np.ones(len(first), dtype=bool)
         inner[self.start[1:-1] - 1] = False
-        return d[inner]
+        return np.column_stack([first[inner], first[inner] + 1])
+
+    def segment_ends(self) -> np.ndarray:
+        """End points (S, 2, 3) of every segment, m."""
+        return self.nodes[self.segment_nodes()]
+
+    def segments(self) -> np.ndarray:
+        """Segment vectors (S, 3), bundle by bundle."""
+        ends = self.segment_ends()
+        return ends[:, 1] - ends[:, 0]
+
+    def midpoints(self) -> np.ndarray:
+        """Segment midpoints (S, 3), m."""
+        return self.segment_ends().mean(axis=1)
 
     def segment_bundle(self) -> np.ndarray:
         """The bundle index of every segment of :meth:`segments`."""
@@ -114,12 +128,8 @@ def write_vtu(bundles: Bundles, path) -> None:
     cell data bundle, sheet and tagged."""
     import meshio
 
-    nodes = bundles.nodes
-    lines = np.column_stack([np.arange(len(nodes) - 1), np.arange(1, len(nodes))])
-    inner = np.ones(len(lines), dtype=bool)
-    inner[bundles.start[1:-1] - 1] = False
     which = bundles.segment_bundle()
-    meshio.write(path, meshio.Mesh(nodes, [("line", lines[inner])], cell_data={
+    meshio.write(path, meshio.Mesh(bundles.nodes, [("line", bundles.segment_nodes())], cell_data={
         "bundle": [which], "sheet": [bundles.sheet[which]],
         "tagged": [bundles.tagged[which].astype(np.int8)]}), file_format="vtu")
 
