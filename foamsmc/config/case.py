@@ -103,6 +103,8 @@ class Press(Strict):
 
 #: Columns of an initial-orientation file (m; the per-element CSV foamsmc export writes).
 ORIENTATION_COLUMNS = ["x", "y", "z", "A11", "A22", "A33", "A12", "A23", "A13"]
+#: The tensor components (i, j) of the columns A11 .. A13.
+ORIENTATION_COMPONENTS = ((0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2))
 
 
 class Fibers(Strict):

@@ -242,7 +242,7 @@ def initial_orientation(case: Case, mesh: Mesh | None = None) -> np.ndarray | No
     nearest point's tensor projected onto a physical one; None for planar isotropic."""
     from scipy.spatial import cKDTree
 
-    from foamsmc.config.case import ORIENTATION_COLUMNS
+    from foamsmc.config.case import ORIENTATION_COLUMNS, ORIENTATION_COMPONENTS
     from foamsmc.orientation.jeffery import project_physical
     from foamsmc.tables import read_csv
 
@@ -253,8 +253,7 @@ def initial_orientation(case: Case, mesh: Mesh | None = None) -> np.ndarray | No
     if len(t["x"]) == 0:
         raise InputError("no rows", file=source)
     A = np.empty((len(t["x"]), 3, 3))
-    for name, (i, j) in zip(ORIENTATION_COLUMNS[3:], [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2),
-                                                        (0, 2)]):
+    for name, (i, j) in zip(ORIENTATION_COLUMNS[3:], ORIENTATION_COMPONENTS):
         A[:, i, j] = A[:, j, i] = t[name]
     traces = np.trace(A, axis1=1, axis2=2)
     if np.any(np.abs(traces - 1) > 0.05):

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from foamsmc.config.case import load_case
+from foamsmc.config.case import ORIENTATION_COLUMNS, ORIENTATION_COMPONENTS, load_case
 from foamsmc.errors import InputError
 
 FORMATS = {"vtu": ".vtu", "abaqus": ".inp"}
@@ -33,18 +33,19 @@ _VTK_HEXAHEDRON = 12
 
 def write_times(case_dir: Path) -> list[str]:
     """The time folders of a meshed case that hold the fields A and alpha.smc, by time."""
+    from foamsmc.foam.run import time_folders
+
     case_dir = Path(case_dir)
     if not (case_dir / "constant" / "polyMesh" / "owner").is_file():
         return []
-    found = [p.name for p in case_dir.iterdir()
-             if p.is_dir() and (p / "A").is_file() and (p / "alpha.smc").is_file()]
-    numeric = []
-    for name in found:
-        try:
-            numeric.append((float(name), name))
-        except ValueError:
-            pass
-    return [name for _, name in sorted(numeric)]
+    return [p.name for p in time_folders(case_dir)
+            if (p / "A").is_file() and (p / "alpha.smc").is_file()]
+
+
+def centroids(mesh) -> np.ndarray:
+    """Cell centroids (n, 3) of a :func:`read_orientation` mesh (the mean of the hexahedra's
+    vertices), m."""
+    return mesh.points[mesh.cells[0].data].mean(axis=1)
 
 
 def read_orientation(case_dir: str | Path, time: str | None = None):
@@ -116,13 +117,11 @@ def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = N
         meshio.write(path, out, file_format="vtu")
         return [path]
     meshio.write(path, meshio.Mesh(mesh.points, mesh.cells), file_format="abaqus")
-    centroids = mesh.points[mesh.cells[0].data].mean(axis=1)
     table = path.with_name(path.stem + "_orientation.csv")
-    rows = np.column_stack([np.arange(1, len(A) + 1), centroids,
-                            A[:, 0, 0], A[:, 1, 1], A[:, 2, 2], A[:, 0, 1], A[:, 1, 2],
-                            A[:, 0, 2], phi])
+    rows = np.column_stack([np.arange(1, len(A) + 1), centroids(mesh),
+                            *[A[:, i, j] for i, j in ORIENTATION_COMPONENTS], phi])
     header = ("# fiber orientation per element of " + path.name + f" at t = {t} s (SI, m)\n"
-              "element,x,y,z,A11,A22,A33,A12,A23,A13,fiber_volume_fraction")
+              + ",".join(["element", *ORIENTATION_COLUMNS, "fiber_volume_fraction"]))
     np.savetxt(table, rows, delimiter=",", header=header, comments="",
                fmt=["%d"] + ["%.9g"] * 10)
     return [path, table]

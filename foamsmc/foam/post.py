@@ -205,13 +205,12 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
         shown.setdefault(k, np.full_like(fr["t"], np.nan))
     runs = [(f"{case.name} (smcFoam)", shown)]
     plots.save(plots.results_figure(runs, case), out / "results.png")
-    from foamsmc.foam.export import read_orientation, write_times
+    from foamsmc.foam.export import centroids, read_orientation, write_times
     if write_times(d):                             # the last write time's orientation field
         mesh = read_orientation(d)
-        centroids = mesh.points[mesh.cells[0].data].mean(axis=1)
         t = mesh.field_data["time"][0]
         plots.save(plots.orientation_field_figure(
-            centroids, mesh.cell_data["A"][0], mesh.cell_data["alpha.smc"][0],
+            centroids(mesh), mesh.cell_data["A"][0], mesh.cell_data["alpha.smc"][0],
             f"{case.name} (smcFoam) at t = {t:g} s"), out / "orientation.png")
     if oned:
         from foamsmc.oned import run

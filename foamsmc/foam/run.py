@@ -176,18 +176,23 @@ def _entry(path: Path, key: str) -> str:
     return m.group(1).strip()
 
 
+def time_folders(folder: Path) -> list[Path]:
+    """The time folders in ``folder`` (names that are numbers), sorted by time."""
+    found = []
+    if folder.is_dir():
+        for p in folder.iterdir():
+            try:
+                if p.is_dir():
+                    found.append((float(p.name), p))
+            except ValueError:
+                pass
+    return [p for _, p in sorted(found)]
+
+
 def times(case_dir: Path) -> list[float]:
     """Time folders of the case (and of processor0), sorted."""
-    out = set()
-    for d in (case_dir, case_dir / "processor0"):
-        if d.is_dir():
-            for p in d.iterdir():
-                try:
-                    if p.is_dir():
-                        out.add(float(p.name))
-                except ValueError:
-                    pass
-    return sorted(out)
+    return sorted({float(p.name) for d in (case_dir, case_dir / "processor0")
+                   for p in time_folders(d)})
 
 
 def _case_dir(case_dir: str | Path) -> Path:
