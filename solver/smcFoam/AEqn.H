@@ -7,10 +7,10 @@
 // SMC that came in, not the air's. MULES's discrete alpha balance makes this
 // keep a uniform A uniform on the moving mesh. A small floor alphaSmall
 // (times (A - A_old)/dt) keeps A in the air cells where it was. The rate
-// (fiberOrientation::rate) is explicit at the start of the step; then A is
+// (fiberOrientation::rate, from gradU of smcFoam.C) is explicit at the start
+// of the step; then A is
 // projected onto physical tensors (trace 1, PSD).
 {
-    const volTensorField gradU(fvc::grad(U));
     const dimensionedScalar alphaSmallByDt
     (
         orientation.alphaSmall()/runTime.deltaT()

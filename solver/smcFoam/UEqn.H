@@ -11,9 +11,16 @@
         fvOptions(rho, U)
     );
 
+    // grad(U) of this iteration, once for both explicit stresses
+    tmp<volTensorField> tgradU;
+    if (viscousTranspose || orientation.fiberStress())
+    {
+        tgradU = fvc::grad(U);
+    }
+
     if (viscousTranspose)
     {
-        UEqn -= fvc::div(mu*dev2(Foam::T(fvc::grad(U))));
+        UEqn -= fvc::div(mu*dev2(Foam::T(tgradU())));
     }
 
     // Fiber stress, explicit (it is ~2500 times the paste's viscous stress).
@@ -32,7 +39,7 @@
     if (orientation.fiberStress())
     {
         const volScalarField smc(min(max(alpha1, scalar(0)), scalar(1)));
-        sigmaF = smc*orientation.stress(A, fvc::grad(U)(), mu, false);
+        sigmaF = smc*orientation.anisotropicStress(A, tgradU(), mu);
 
         const volSymmTensorField etaS
         (

@@ -19,7 +19,7 @@ fiberOrientation orientation(mesh);
 orientation.project(A);
 
 // Fiber stress of the SMC without its isotropic part, eta2 A4:D times the
-// SMC fraction (fiberOrientation::stress, UEqn.H: the pressure carries the
+// SMC fraction (fiberOrientation::anisotropicStress, UEqn.H: the pressure carries the
 // isotropic part), updated in every outer iteration; the press force and the
 // sensor pressures include it
 volSymmTensorField sigmaF

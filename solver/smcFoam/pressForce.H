@@ -8,8 +8,6 @@
 // bottom mold,
 // 0 on faces with alpha_f < 0.5.
 {
-    const volTensorField gradU(fvc::grad(U));
-
     const scalar F =
         moldForce(p, mu, gradU, sigmaF, topPatchi, press.widthScale());
 

@@ -188,9 +188,14 @@ int main(int argc, char *argv[])
                 << pimple.forceChange() << endl;
         }
 
-        #include "AEqn.H"
+        {
+            // grad(U) at the end of the step: orientation, force, sensors
+            const volTensorField gradU(fvc::grad(U));
 
-        #include "pressForce.H"
+            #include "AEqn.H"
+
+            #include "pressForce.H"
+        }
 
         runTime.write();
 

@@ -103,12 +103,11 @@ void Foam::fiberOrientation::project(volSymmTensorField& A) const
 }
 
 
-Foam::tmp<Foam::volSymmTensorField> Foam::fiberOrientation::stress
+Foam::tmp<Foam::volSymmTensorField> Foam::fiberOrientation::anisotropicStress
 (
     const volSymmTensorField& A,
     const volTensorField& gradU,
-    const volScalarField& mu,
-    const bool isotropicPart
+    const volScalarField& mu
 ) const
 {
     tmp<volSymmTensorField> tsigma
@@ -129,13 +128,8 @@ Foam::tmp<Foam::volSymmTensorField> Foam::fiberOrientation::stress
 
     auto fiberStress = [&](const symmTensor& a, const tensor& g, scalar eta)
     {
-        const symmTensor D(symm(g));    // symm(gradU) = symm(L)
-        symmTensor s(fiberClosures::contract(closure_, a, D));
-        if (isotropicPart)
-        {
-            s -= (a && D)/3*symmTensor::I;
-        }
-        return eta2Ratio_*eta*s;
+        // symm(gradU) = symm(L)
+        return eta2Ratio_*eta*fiberClosures::contract(closure_, a, symm(g));
     };
 
     forAll(sigma, celli)

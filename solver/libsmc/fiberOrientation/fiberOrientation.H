@@ -116,15 +116,14 @@ public:
         //- Project every cell onto a physical orientation tensor
         void project(volSymmTensorField& A) const;
 
-        //- The fiber stress sigma_f = eta2 (A4:D - (A:D)/3 I) with
-        //  eta2 = eta2Ratio mu, in the cells and on the boundary faces;
-        //  without its isotropic part (isotropicPart false) eta2 A4:D
-        tmp<volSymmTensorField> stress
+        //- The fiber stress without its isotropic part, eta2 A4:D with
+        //  eta2 = eta2Ratio mu, in the cells and on the boundary faces
+        //  (smcFoam's incompressible pressure carries -eta2 (A:D)/3 I)
+        tmp<volSymmTensorField> anisotropicStress
         (
             const volSymmTensorField& A,
             const volTensorField& gradU,
-            const volScalarField& mu,
-            const bool isotropicPart = true
+            const volScalarField& mu
         ) const;
 };
 
