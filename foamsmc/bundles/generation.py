@@ -115,12 +115,17 @@ def from_case(case) -> Bundles:
     """The bundles of a case with a ``bundles`` section: the stack of the smcFoam strip
     (numerics.foam.strip_width wide), the card's bundle length, cross-section and fiber
     volume fraction."""
+    from foamsmc.errors import InputError
+
     b, f = case.bundles, case.material.fibers
     g = case.geometry
-    return generate(g.stack_length, case.numerics.foam.strip_width, g.stack_height,
-                    bundle_length=f.length, segment_length=b.segment_length,
-                    area=f.bundle_area, volume_fraction=f.volume_fraction, sheets=b.sheets,
-                    tagged=b.tagged, seed=b.seed)
+    try:
+        return generate(g.stack_length, case.numerics.foam.strip_width, g.stack_height,
+                        bundle_length=f.length, segment_length=b.segment_length,
+                        area=f.bundle_area, volume_fraction=f.volume_fraction,
+                        sheets=b.sheets, tagged=b.tagged, seed=b.seed)
+    except ValueError as exc:
+        raise InputError(str(exc), file=case.file, key="bundles") from None
 
 
 def write_vtu(bundles: Bundles, path) -> None:

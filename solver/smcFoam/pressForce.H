@@ -5,8 +5,8 @@
 // symm(grad(U)), sigmaF the fiber stress: the push of the charge on the top
 // mold, > 0 in compression.
 // Mold pressure at a sensor = -sigma_zz = p - tau_zz - sigmaF_zz on the
-// bottom mold,
-// 0 on faces with alpha_f < 0.5.
+// bottom mold, 0 on faces with alpha_f < 0.5. gradU: smcFoam.C, at the end
+// of the step.
 {
     const scalar F =
         moldForce(p, mu, gradU, sigmaF, topPatchi, press.widthScale());
