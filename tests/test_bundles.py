@@ -136,3 +136,28 @@ def test_cell_fields_of_the_bundles():
     assert np.einsum("c,cij->ij", w, A) / w.sum() == pytest.approx(b.orientation_tensor(), abs=1e-12)
     stack = np.flatnonzero(phi > 0)
     assert phi[stack].mean() == pytest.approx(0.23, rel=0.05)         # uniform in the stack
+
+
+def test_slender_body_drag_coefficients(tmp_path):
+    """foamsmc.bundles.drag: physics notes 5's coefficients, and build-case writes them (and the
+    bundle radius) into constant/bundleProperties for the case's choice of aspect ratio."""
+    import math
+    from foamsmc.bundles import drag
+    c_par, c_perp = drag.coefficients(127.9)
+    assert c_par == pytest.approx(2 * math.pi / (math.log(255.8) - 0.807), rel=1e-12)
+    assert c_perp == pytest.approx(4 * math.pi / (math.log(255.8) + 0.193), rel=1e-12)
+    assert 1.3 < c_par < c_perp < 2.2                  # ~1.33 and ~2.19: across is stiffer
+    with pytest.raises(ValueError, match="aspect ratio"):
+        drag.coefficients(1.5)
+    for choice in ("bundle", "segment"):
+        d = tmp_path / choice
+        assert main(["build-case", str(CASE), "-o", str(d), "--set", "bundles.seed=1",
+                     "--set", f"bundles.drag_aspect_ratio={choice}"]) == 0
+        case = load_case(d / "case.yaml")
+        text = (d / "constant" / "bundleProperties").read_text()
+        entry = {k: float(v) for k, v in (line.split(";")[0].split() for line in text.splitlines()
+                 if line.startswith(("dragParallel", "dragNormal", "bundleRadius")))}
+        expect = drag.coefficients(drag.aspect_ratio(case))
+        assert (entry["dragParallel"], entry["dragNormal"]) == pytest.approx(expect, rel=1e-6)
+        assert entry["bundleRadius"] == pytest.approx(case.material.fibers.radius, rel=1e-6)
+    assert drag.aspect_ratio(case) == pytest.approx(2.5e-3 / (2 * case.material.fibers.radius))

@@ -197,6 +197,8 @@ class Bundles(Strict):
     sheets: int = pydantic.Field(default=4, ge=1)
     tagged: list[int] = []
     seed: int = 0
+    # aspect ratio in the slender-body drag (physics notes 5): the whole bundle's or a segment's
+    drag_aspect_ratio: Literal["bundle", "segment"] = "bundle"
 
     @pydantic.model_validator(mode="after")
     def _tags(self):

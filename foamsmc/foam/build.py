@@ -38,6 +38,7 @@ PLANAR_ISOTROPIC = (0.5, 0, 0, 0.5, 0, 0)
 
 #: The initial bundle population of a case with a ``bundles`` section (and bundles.vtu).
 BUNDLES_FILE = "constant/bundles.csv"
+BUNDLE_PROPERTIES = "constant/bundleProperties"
 
 #: Where build-case keeps a case's initial-orientation file.
 ORIENTATION_FILE = "constant/initialOrientation.csv"
@@ -293,6 +294,16 @@ def _render(name: str, values: dict[str, str]) -> str:
         raise RuntimeError(f"template {TEMPLATES / name}: placeholder {exc} not filled") from None
 
 
+def _bundle_properties(case: Case, population) -> str:
+    from foamsmc.bundles import drag
+    r = drag.aspect_ratio(case)
+    c_par, c_perp = drag.coefficients(r)
+    return _render(BUNDLE_PROPERTIES, {
+        "bundleCount": str(population.count), "dragAspectRatio": num(r),
+        "dragAspect": case.bundles.drag_aspect_ratio, "dragParallel": num(c_par),
+        "dragNormal": num(c_perp), "bundleRadius": num(case.material.fibers.radius)})
+
+
 def _check_names(case: Case) -> None:
     for name in case.geometry.sensors:
         if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
@@ -392,6 +403,7 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
             population = generation.from_case(case)
             generation.write_csv(population, tmp / BUNDLES_FILE)
             generation.write_vtu(population, tmp / "bundles.vtu")
+            (tmp / BUNDLE_PROPERTIES).write_text(_bundle_properties(case, population))
             from foamsmc import plots
             plots.save(plots.bundles_top_view(population, f"{case.name}: {population.count} "
                                               f"bundles, tagged sheets {case.bundles.tagged}"),

@@ -1,0 +1,178 @@
+/*---------------------------------------------------------------------------*\
+  foamsmc: compression molding of SMC
+-------------------------------------------------------------------------------
+Class
+    Foam::bundleCloud
+
+Description
+    Fiber bundles as chains of straight, inextensible segments carried by the
+    SMC (physics notes 5; paper section 3.2), read from constant/bundles.csv
+    (foamsmc build-case) or from <time>/bundles.csv on a restart.
+
+    Motion: the overdamped, stiff-drag limit. Every node moves with the
+    matrix velocity at its position (second-order Runge-Kutta in a flow
+    frozen over the step), then each chain is projected back onto its
+    segment lengths (symmetric Gauss-Seidel over the links, SHAKE). A
+    straight chain in a linear flow then rotates as
+    pdot = (I - p p).L.p (Jeffery with xi = 1), which is what point drag at
+    the segment centres gives whatever the two resistances (physics notes 5).
+
+    Matrix velocity at a point: Gaussian-weighted moving least squares over
+    the cells within the search radius r (weights alpha_i V_i
+    exp(-|d|^2/(2 (r/2)^2)), value and gradient fitted, the value taken), so
+    that a linear velocity field is reproduced exactly on any mesh, also
+    near walls where the neighbourhood is one-sided. The radius is the
+    largest of the segment length and 1.5 cell sizes (radius in
+    bundleProperties overrides it); a point with no SMC cell in reach
+    doubles its radius.
+
+    Drag on segment j (reported, the reaction is the bundleForce field):
+    F_j = eta l_j [cPar p p + cPerp (I - p p)].(u_j - v_j), u_j the matrix
+    velocity at the segment centre, v_j the segment's own; slender-body
+    coefficients cPar = 2 pi/(ln 2r - 0.807), cPerp = 4 pi/(ln 2r + 0.193).
+
+    Parallel: every rank holds all bundles; each sums its own cells'
+    contributions to the least-squares sums, a global sum makes every rank
+    move the bundles identically, so bundles cross processor boundaries
+    freely and a decomposed run moves them as the serial one does.
+
+    The neighbour search is an indexedOctree of the cell centres, rebuilt
+    when the mesh moves: O((N + n) log N) per step for N cells and n nodes.
+
+SourceFiles
+    bundleCloud.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef bundleCloud_H
+#define bundleCloud_H
+
+#include "fvMesh.H"
+#include "volFields.H"
+#include "IOdictionary.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+
+class bundleCloud
+{
+    // Private data
+
+        const fvMesh& mesh_;
+
+        //- constant/bundleProperties
+        IOdictionary dict_;
+
+        //- Node positions (m)
+        pointField x_;
+
+        //- Bundle b's nodes are x_[start_[b]] .. x_[start_[b+1] - 1]
+        labelList start_;
+
+        //- Sheet each bundle starts in and its tag (build-case)
+        labelList sheet_;
+        labelList tagged_;
+
+        //- Segment end nodes and rest lengths (m)
+        List<labelPair> segments_;
+        scalarField rest_;
+
+        //- Slender-body drag coefficients along and across a segment
+        scalar cPar_;
+        scalar cPerp_;
+
+        //- Search radius (m)
+        scalar radius_;
+
+        //- Drag of each segment in the last step (N)
+        vectorField drag_;
+
+        //- Wall-clock seconds spent in move()
+        scalar cpuTime_;
+
+
+    // Private Member Functions
+
+        //- Read the nodes of a bundles.csv (bundle,node,x,y,z,sheet,tagged)
+        void read(const fileName& file);
+
+        //- Segment list and rest lengths from the nodes as read
+        void setSegments();
+
+        //- Matrix velocity (and alpha-weighted) at the points, moving least
+        //  squares over the cells in reach, summed over all ranks
+        tmp<vectorField> sample
+        (
+            const volVectorField& U,
+            const volScalarField& alpha,
+            const pointField& pts
+        ) const;
+
+        //- Restore the segment lengths; returns the largest relative error
+        scalar project(pointField& x) const;
+
+
+public:
+
+    //- Class name and debug switch
+    ClassName("bundleCloud");
+
+
+    // Constructors
+
+        //- Read bundleProperties and the bundles of the current time (or
+        //  of constant/ when the time has none)
+        explicit bundleCloud(const fvMesh& mesh);
+
+
+    // Member Functions
+
+        //- Number of bundles and nodes
+        label size() const
+        {
+            return start_.size() - 1;
+        }
+
+        const pointField& nodes() const
+        {
+            return x_;
+        }
+
+        //- Largest |l/l0 - 1| over all segments
+        scalar lengthError() const;
+
+        //- Move the bundles over dt with the matrix velocity U of the SMC
+        //  (alpha its phase fraction); keep them between zMin and zMax
+        void move
+        (
+            const volVectorField& U,
+            const volScalarField& alpha,
+            const volScalarField& mu,
+            const scalar dt
+        );
+
+        //- Sum of the segments' drag of the last step (N)
+        vector totalDrag() const;
+
+        //- Seconds spent moving bundles so far
+        scalar cpuTime() const
+        {
+            return cpuTime_;
+        }
+
+        //- Write <time>/bundles.csv and VTK/bundles_<timeIndex>.vtk (master)
+        void write() const;
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //
