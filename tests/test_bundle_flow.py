@@ -122,12 +122,10 @@ def test_planar_elongation_population(elongation):
     6.1, a/(a + 1) with a = exp(eps t), within 0.03; lengths within 1e-6."""
     b, nodes, run = elongation
     rate, d = 1.0, run("serial")
-    seg0 = np.diff(nodes, axis=0)
-    inner = np.ones(len(seg0), bool)
-    inner[b.start[1:-1] - 1] = False
-    seg0 = seg0[inner]
+    ends = b.segment_nodes()
+    seg0 = b.segments()
     for t, x in written(d):
-        seg = np.diff(x, axis=0)[inner]
+        seg = x[ends[:, 1]] - x[ends[:, 0]]
         l = np.linalg.norm(seg, axis=1)
         assert l == pytest.approx(np.linalg.norm(seg0, axis=1), rel=1e-6)
         Axx = (seg[:, 0] ** 2 / l).sum() / l.sum()

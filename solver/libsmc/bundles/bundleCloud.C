@@ -366,8 +366,10 @@ void Foam::bundleCloud::move
     }
     project(x);
 
-    // Drag of each segment: the matrix velocity at its centre against its
-    // own (reported; the force on the matrix is its opposite)
+    // Drag of each segment: the matrix velocity at its centre (the mean of
+    // its nodes' midpoint samples, exact in a linear flow like the fit
+    // itself) against its own (reported; the force on the matrix is its
+    // opposite)
     pointField centres(segments_.size());
     forAll(segments_, s)
     {
@@ -376,7 +378,6 @@ void Foam::bundleCloud::move
     }
     volVectorField muVec("muVec", mu*vector(1, 0, 0));
     const vectorField eta(sample(muVec, alpha, centres));
-    const vectorField uc(sample(U, alpha, centres));
     forAll(segments_, s)
     {
         const label a = segments_[s].first(), b = segments_[s].second();
@@ -386,7 +387,8 @@ void Foam::bundleCloud::move
         (
             cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p))
         );
-        drag_[s] = eta[s].x()*rest_[s]*(R & (uc[s] - vs));
+        drag_[s] =
+            eta[s].x()*rest_[s]*(R & (0.5*(vh[a] + vh[b]) - vs));
     }
 
     x_.transfer(x);

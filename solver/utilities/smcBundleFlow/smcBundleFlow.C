@@ -60,6 +60,7 @@ int main(int argc, char *argv[])
         bundles.move(U, alpha, mu, runTime.deltaTValue());
         Info<< "Time = " << runTime.timeName()
             << "  bundle length error " << bundles.lengthError()
+            << "  drag " << bundles.totalDrag()
             << "  bundle seconds " << bundles.cpuTime() << endl;
         if (runTime.writeTime())
         {
