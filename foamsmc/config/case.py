@@ -199,6 +199,8 @@ class Bundles(Strict):
     seed: int = 0
     # aspect ratio in the slender-body drag (physics notes 5): the whole bundle's or a segment's
     drag_aspect_ratio: Literal["bundle", "segment"] = "bundle"
+    # two_way: the drag's reaction acts on the matrix; one_way: the bundles only follow it
+    coupling: Literal["two_way", "one_way"] = "two_way"
 
     @pydantic.model_validator(mode="after")
     def _tags(self):

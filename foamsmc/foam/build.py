@@ -301,7 +301,8 @@ def _bundle_properties(case: Case, population) -> str:
     return _render(BUNDLE_PROPERTIES, {
         "bundleCount": str(population.count), "dragAspectRatio": num(r),
         "dragAspect": case.bundles.drag_aspect_ratio, "dragParallel": num(c_par),
-        "dragNormal": num(c_perp), "bundleRadius": num(case.material.fibers.radius)})
+        "dragNormal": num(c_perp), "bundleRadius": num(case.material.fibers.radius),
+        "coupling": {"two_way": "twoWay", "one_way": "oneWay"}[case.bundles.coupling]})
 
 
 def _check_names(case: Case) -> None:

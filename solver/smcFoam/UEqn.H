@@ -53,6 +53,12 @@
           + fvc::laplacian(etaS, U);
     }
 
+    // The bundles' drag on the matrix (two-way coupling)
+    if (bundles.valid() && bundles->twoWay())
+    {
+        UEqn -= bundles->reaction(U);
+    }
+
     UEqn.relax();
 
     fvOptions.constrain(UEqn);

@@ -41,6 +41,7 @@ Description
 #include "OFstream.H"
 #include "pressController.H"
 #include "fiberOrientation.H"
+#include "bundleCloud.H"
 #include "pressPimpleControl.H"
 #include "moldForce.H"
 #include "mixedFvPatchFields.H"
@@ -99,6 +100,7 @@ int main(int argc, char *argv[])
     #include "createOrientation.H"
     #include "createAlphaFluxes.H"
     #include "createPress.H"
+    #include "createBundles.H"
     #include "initialiseU.H"
 
     #include "CourantNo.H"
@@ -196,6 +198,8 @@ int main(int argc, char *argv[])
 
             #include "pressForce.H"
         }
+
+        #include "moveBundles.H"
 
         runTime.write();
 

@@ -3,8 +3,8 @@
 \*---------------------------------------------------------------------------*/
 
 #include "bundleCloud.H"
-#include "indexedOctree.H"
-#include "treeDataPoint.H"
+#include "fvMatrices.H"
+#include "fvmSup.H"
 #include "IFstream.H"
 #include "OFstream.H"
 #include "OSspecific.H"
@@ -110,28 +110,8 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
     const Vector<label>& D = mesh_.geometricD();
     const label n = pts.size();
 
-    autoPtr<indexedOctree<treeDataPoint>> tree;
-    if (C.size())
-    {
-        treeBoundBox bb(C);
-        bb.inflate(1e-6);
-        tree.reset
-        (
-            new indexedOctree<treeDataPoint>(treeDataPoint(C), bb, 10, 10, 3)
-        );
-    }
-
-    // A direction the mesh does not resolve (empty, one cell) has no
-    // distance: the points are seen in the mesh's mid-plane there
-    pointField q(pts);
-    const point mid(boundBox(mesh_.points(), true).centre());
-    for (direction a = 0; a < 3; ++a)
-    {
-        if (D[a] == -1)
-        {
-            q.replace(a, mid[a]);
-        }
-    }
+    const autoPtr<indexedOctree<treeDataPoint>> tree(cellTree());
+    const pointField q(inPlane(pts));
 
     scalarField r(n, radius_);
     List<scalar> S(nSums*n, Zero);
@@ -228,6 +208,121 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
 }
 
 
+Foam::autoPtr<Foam::indexedOctree<Foam::treeDataPoint>>
+Foam::bundleCloud::cellTree() const
+{
+    const vectorField& C = mesh_.C().primitiveField();
+    autoPtr<indexedOctree<treeDataPoint>> tree;
+    if (C.size())
+    {
+        treeBoundBox bb(C);
+        bb.inflate(1e-6);
+        tree.reset
+        (
+            new indexedOctree<treeDataPoint>(treeDataPoint(C), bb, 10, 10, 3)
+        );
+    }
+    return tree;
+}
+
+
+Foam::tmp<Foam::pointField>
+Foam::bundleCloud::inPlane(const pointField& pts) const
+{
+    // A direction the mesh does not resolve (empty, one cell) has no
+    // distance: the points are seen in the mesh's mid-plane there
+    tmp<pointField> tq(new pointField(pts));
+    const point mid(boundBox(mesh_.points(), true).centre());
+    const Vector<label>& D = mesh_.geometricD();
+    for (direction a = 0; a < 3; ++a)
+    {
+        if (D[a] == -1)
+        {
+            tq.ref().replace(a, mid[a]);
+        }
+    }
+    return tq;
+}
+
+
+void Foam::bundleCloud::couple
+(
+    const pointField& centres,
+    const volScalarField& alpha,
+    const volScalarField& mu,
+    const vectorField& uRel,
+    const List<symmTensor>& resistance
+)
+{
+    const vectorField& C = mesh_.C().primitiveField();
+    const scalarField& V = mesh_.V().field();
+    const autoPtr<indexedOctree<treeDataPoint>> tree(cellTree());
+    const pointField q(inPlane(centres));
+    const label n = q.size();
+
+    // Gaussian weights alpha V exp(-d^2/(2 (r/2)^2)) of this rank's cells
+    // around each centre, kept for the reaction, and their sums over all
+    // ranks
+    labelListList cells(n);
+    List<scalarField> weights(n);
+    scalarField W(n, Zero), Weta(n, Zero);
+    const scalar twoSigma2 = 2*sqr(0.5*radius_);
+    if (tree.valid())
+    {
+        forAll(q, j)
+        {
+            cells[j] = tree().findSphere(q[j], sqr(radius_));
+            weights[j].setSize(cells[j].size());
+            forAll(cells[j], c)
+            {
+                const label i = cells[j][c];
+                const scalar w =
+                    max(alpha[i], scalar(0))*V[i]
+                   *exp(-magSqr(C[i] - q[j])/twoSigma2);
+                weights[j][c] = w;
+                W[j] += w;
+                Weta[j] += w*mu[i];
+            }
+        }
+    }
+    if (Pstream::parRun())
+    {
+        Pstream::listCombineGather(W, plusEqOp<scalar>());
+        Pstream::listCombineScatter(W);
+        Pstream::listCombineGather(Weta, plusEqOp<scalar>());
+        Pstream::listCombineScatter(Weta);
+    }
+
+    // Drag and its power; a segment with no SMC in reach feels none
+    power_ = 0;
+    scalarField k(n, Zero);
+    forAll(q, j)
+    {
+        const scalar eta = W[j] > 0 ? Weta[j]/W[j] : 0;
+        drag_[j] = eta*rest_[j]*(resistance[j] & uRel[j]);
+        power_ += drag_[j] & uRel[j];
+        k[j] = eta*rest_[j]*cPar_;
+    }
+
+    reactionF_ = Zero;
+    reactionK_ = 0;
+    if (twoWay_)
+    {
+        forAll(q, j)
+        {
+            if (W[j] <= 0) continue;
+            forAll(cells[j], c)
+            {
+                const label i = cells[j][c];
+                const scalar f = weights[j][c]/(W[j]*V[i]);
+                reactionF_[i] -= f*drag_[j];
+                reactionK_[i] += f*k[j];
+            }
+        }
+    }
+}
+
+
 Foam::scalar Foam::bundleCloud::project(pointField& x) const
 {
     // Symmetric Gauss-Seidel over the links, each moving both ends by half
@@ -276,8 +371,19 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     cPar_(dict_.get<scalar>("dragParallel")),
     cPerp_(dict_.get<scalar>("dragNormal")),
     radius_(0),
+    power_(0),
+    twoWay_(true),
     cpuTime_(0)
 {
+    const word coupling(dict_.lookupOrDefault<word>("coupling", "twoWay"));
+    if (coupling != "twoWay" && coupling != "oneWay")
+    {
+        FatalIOErrorInFunction(dict_)
+            << "coupling " << coupling << ": expected twoWay or oneWay"
+            << exit(FatalIOError);
+    }
+    twoWay_ = coupling == "twoWay";
+
     const fileName name(dict_.lookupOrDefault<fileName>("file", "bundles.csv"));
     const fileName root(mesh.time().globalPath());
 
@@ -317,10 +423,12 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
         max(rest_.size() ? max(rest_) : scalar(0), 1.5*cell)
     );
     drag_.setSize(segments_.size(), Zero);
+    reactionF_.setSize(mesh.nCells(), Zero);
+    reactionK_.setSize(mesh.nCells(), Zero);
 
     Info<< "Bundles: " << size() << " bundles, " << segments_.size()
         << " segments from " << name << ", search radius " << radius_
-        << " m" << nl << endl;
+        << " m, " << coupling << " coupling" << nl << endl;
 }
 
 
@@ -368,28 +476,20 @@ void Foam::bundleCloud::move
 
     // Drag of each segment: the matrix velocity at its centre (the mean of
     // its nodes' midpoint samples, exact in a linear flow like the fit
-    // itself) against its own (reported; the force on the matrix is its
-    // opposite)
+    // itself) against its own; with it the reaction on the matrix
     pointField centres(segments_.size());
-    forAll(segments_, s)
-    {
-        centres[s] =
-            0.5*(xh[segments_[s].first()] + xh[segments_[s].second()]);
-    }
-    volVectorField muVec("muVec", mu*vector(1, 0, 0));
-    const vectorField eta(sample(muVec, alpha, centres));
+    vectorField uRel(segments_.size());
+    List<symmTensor> resistance(segments_.size());
     forAll(segments_, s)
     {
         const label a = segments_[s].first(), b = segments_[s].second();
+        centres[s] = 0.5*(xh[a] + xh[b]);
         const vector vs(0.5*(x[a] + x[b] - x_[a] - x_[b])/dt);
+        uRel[s] = 0.5*(vh[a] + vh[b]) - vs;
         const vector p(normalised(x[b] - x[a]));
-        const symmTensor R
-        (
-            cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p))
-        );
-        drag_[s] =
-            eta[s].x()*rest_[s]*(R & (0.5*(vh[a] + vh[b]) - vs));
+        resistance[s] = cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p));
     }
+    couple(centres, alpha, mu, uRel, resistance);
 
     x_.transfer(x);
     cpuTime_ += timer.elapsedTime();
@@ -399,6 +499,38 @@ void Foam::bundleCloud::move
 Foam::vector Foam::bundleCloud::totalDrag() const
 {
     return sum(drag_);
+}
+
+
+Foam::tmp<Foam::fvVectorMatrix>
+Foam::bundleCloud::reaction(const volVectorField& U) const
+{
+    volScalarField::Internal K
+    (
+        IOobject("bundleK", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedScalar(dimDensity/dimTime, Zero)
+    );
+    volVectorField::Internal F
+    (
+        IOobject("bundleF", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedVector(dimForce/dimVolume, Zero)
+    );
+    K.field() = reactionK_;
+    F.field() = reactionF_;
+
+    // -K (U - U^n) + F
+    tmp<fvVectorMatrix> tEqn(new fvVectorMatrix(U, dimForce));
+    tEqn.ref() -= fvm::Sp(K, U);
+    tEqn.ref() += F + K*U.oldTime()();
+    return tEqn;
+}
+
+
+Foam::vector Foam::bundleCloud::totalReaction() const
+{
+    return gSum(reactionF_*mesh_.V().field());
 }
 
 

@@ -26,10 +26,21 @@ Description
     bundleProperties overrides it); a point with no SMC cell in reach
     doubles its radius.
 
-    Drag on segment j (reported, the reaction is the bundleForce field):
-    F_j = eta l_j [cPar p p + cPerp (I - p p)].(u_j - v_j), u_j the matrix
-    velocity at the segment centre, v_j the segment's own; slender-body
+    Drag on segment j: F_j = eta l_j [cPar p p + cPerp (I - p p)].(u_j - v_j),
+    u_j the matrix velocity at the segment centre, v_j the segment's own,
+    eta the Gaussian-weighted matrix viscosity there; slender-body
     coefficients cPar = 2 pi/(ln 2r - 0.807), cPerp = 4 pi/(ln 2r + 0.193).
+    In the stiff-drag limit the drag is the force that keeps a chain
+    inextensible against the matrix (tension in a stretching flow).
+
+    Two-way coupling (coupling twoWay, the default): the reaction -F_j acts
+    on the matrix, spread over the cells around the segment centre with
+    the same Gaussian weights (normalised, so the matrix receives exactly
+    the opposite of the total drag). reaction() gives it for the next step,
+    semi-implicit: -K (U - U^n) - sum_j w_ij F_j/V_i with
+    K_i = sum_j w_ij eta_j l_j cPar/V_i, the drag's isotropic lower bound
+    (R >= cPar I), so that a matrix velocity that moves towards the
+    bundles' own sees the drag fall as it would.
 
     Parallel: every rank holds all bundles; each sums its own cells'
     contributions to the least-squares sums, a global sum makes every rank
@@ -50,6 +61,9 @@ SourceFiles
 #include "fvMesh.H"
 #include "volFields.H"
 #include "IOdictionary.H"
+#include "fvMatricesFwd.H"
+#include "indexedOctree.H"
+#include "treeDataPoint.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -86,8 +100,16 @@ class bundleCloud
         //- Search radius (m)
         scalar radius_;
 
-        //- Drag of each segment in the last step (N)
+        //- Drag of each segment in the last step (N) and its power
+        //  F_j.(u_j - v_j) summed over the segments (W)
         vectorField drag_;
+        scalar power_;
+
+        //- Reaction on the matrix: the drag's reaction per unit volume
+        //  (N/m^3) and the implicit coefficient (kg/m^3/s) per cell
+        bool twoWay_;
+        vectorField reactionF_;
+        scalarField reactionK_;
 
         //- Wall-clock seconds spent in move()
         scalar cpuTime_;
@@ -112,6 +134,25 @@ class bundleCloud
 
         //- Restore the segment lengths; returns the largest relative error
         scalar project(pointField& x) const;
+
+        //- Octree of the cell centres (null without cells)
+        autoPtr<indexedOctree<treeDataPoint>> cellTree() const;
+
+        //- The points seen in the mesh's mid-plane along the directions the
+        //  mesh does not resolve (empty)
+        tmp<pointField> inPlane(const pointField& pts) const;
+
+        //- Matrix viscosity at the segment centres (Gaussian-weighted mean,
+        //  summed over all ranks); with twoWay the reaction of the drags
+        //  spread with the same weights
+        void couple
+        (
+            const pointField& centres,
+            const volScalarField& alpha,
+            const volScalarField& mu,
+            const vectorField& uRel,
+            const List<symmTensor>& resistance
+        );
 
 
 public:
@@ -155,6 +196,27 @@ public:
 
         //- Sum of the segments' drag of the last step (N)
         vector totalDrag() const;
+
+        //- Power of the drag of the last step, sum F_j.(u_j - v_j) (W): the
+        //  matrix's work the bundles dissipate
+        scalar power() const
+        {
+            return power_;
+        }
+
+        //- Whether the drag acts back on the matrix
+        bool twoWay() const
+        {
+            return twoWay_;
+        }
+
+        //- Momentum source of the bundles on the matrix for the coming
+        //  step (zero when one-way): -K (U - U.oldTime()) + F
+        tmp<fvVectorMatrix> reaction(const volVectorField& U) const;
+
+        //- Total force of reaction() at U = U.oldTime() (N): the opposite
+        //  of totalDrag() where the bundles lie in the SMC
+        vector totalReaction() const;
 
         //- Seconds spent moving bundles so far
         scalar cpuTime() const

@@ -1,0 +1,24 @@
+// Fiber bundles (libsmc bundleCloud), only when the case has them
+// (constant/bundleProperties and constant/bundles.csv, foamsmc build-case);
+// without them smcFoam is the macroscale model alone.
+// postProcessing/bundles.dat: per step the bundles' length error, total drag
+// and its power, and the wall-clock split between the matrix and the bundles
+
+autoPtr<bundleCloud> bundles;
+autoPtr<OFstream> bundlesDat;
+
+if (isFile(runTime.constantPath()/"bundleProperties"))
+{
+    bundles.reset(new bundleCloud(mesh));
+
+    if (Pstream::master())
+    {
+        const fileName dir(runTime.globalPath()/"postProcessing");
+        mkDir(dir);
+        bundlesDat.reset(new OFstream(dir/"bundles.dat"));
+        bundlesDat()
+            << "# t(s) lengthError dragX(N) dragY(N) dragZ(N) power(W)"
+            << " reactionX(N) reactionY(N) reactionZ(N)"
+            << " matrixSeconds bundleSeconds" << nl;
+    }
+}

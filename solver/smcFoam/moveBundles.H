@@ -1,0 +1,31 @@
+// The bundles through the step's converged matrix flow; their drag acts on
+// the matrix in the next step (UEqn.H, bundleCloud::reaction)
+if (bundles.valid())
+{
+    bundles->move(U, alpha1, mu, runTime.deltaTValue());
+
+    const vector drag(bundles->totalDrag());
+    const vector reaction(bundles->totalReaction());
+    const scalar bundleSeconds = bundles->cpuTime();
+    const scalar matrixSeconds = runTime.elapsedCpuTime() - bundleSeconds;
+
+    Info<< "Bundles: length error " << bundles->lengthError()
+        << ", drag " << drag << " N, power " << bundles->power()
+        << " W, seconds matrix " << matrixSeconds << " bundles "
+        << bundleSeconds << endl;
+
+    if (bundlesDat.valid())
+    {
+        bundlesDat()
+            << runTime.value() << ' ' << bundles->lengthError() << ' '
+            << drag.x() << ' ' << drag.y() << ' ' << drag.z() << ' '
+            << bundles->power() << ' ' << reaction.x() << ' '
+            << reaction.y() << ' ' << reaction.z() << ' '
+            << matrixSeconds << ' ' << bundleSeconds << endl;
+    }
+
+    if (runTime.writeTime())
+    {
+        bundles->write();
+    }
+}

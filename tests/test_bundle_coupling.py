@@ -1,0 +1,105 @@
+"""Bundles inside smcFoam (issue 6 §2): the drag's reaction on the matrix, on the tiny strip.
+
+200 straight bundles of ten 2.5 mm segments lie along x in the frictionless Newtonian squeeze
+flow, which stretches them at D = -hdot/h. Held inextensible, each is a rigid rod in uniaxial
+extension: the matrix drags its segments with eta l cPar D s (s from the rod's centre) and it
+dissipates eta cPar D^2 l^3 N (N^2 - 1)/12 (physics notes 5, the slender-body drag of
+bundleProperties). Two-way, the press pays for that work on top of the matrix's own:
+dF hdot = P + dPhi, where dPhi >= 0 is the change of the matrix's dissipation (the undisturbed
+squeeze flow has the least dissipation of all flows with the same mold motion). One-way, the
+bundles must not change the matrix at all."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from foamsmc.config.case import load_case
+from foamsmc.foam import build_case, run_case
+from foamsmc.foam.post import read_press_dat
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
+SQUEEZE = ["material.viscosity.n=1", "material.viscosity.alpha1=0",
+           "material.friction.lambda=0 Pa s/m", "material.fibers.volume_fraction=1e-4",
+           "bundles.seed=1"]
+BUNDLES, SEGMENTS, SEGMENT = 200, 10, 2.5e-3
+
+pytestmark = pytest.mark.skipif(not (ROOT / "build" / "bin" / "smcFoam").exists(),
+                                reason="smcFoam is not built (./Alltest builds it)")
+
+
+def aligned_bundles(path: Path) -> None:
+    """BUNDLES straight bundles along x, centres in the charge away from its front."""
+    rng = np.random.default_rng(3)
+    rows = []
+    for b in range(BUNDLES):
+        xc, zc = rng.uniform(0.02, 0.10), rng.uniform(1e-3, 3.5e-3)
+        for k in range(SEGMENTS + 1):
+            rows.append((b, k, xc + (k - SEGMENTS / 2) * SEGMENT, 0.025, zc, 1, 0))
+    np.savetxt(path, np.array(rows), delimiter=",", comments="",
+               header="bundle,node,x,y,z,sheet,tagged",
+               fmt=["%d", "%d", "%.12g", "%.12g", "%.12g", "%d", "%d"])
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """press.dat (and bundles.dat) of the squeeze without bundles, one-way and two-way."""
+    out = {}
+    for coupling in ("none", "one_way", "two_way"):
+        d = tmp_path_factory.mktemp("coupling") / coupling
+        extra = [] if coupling == "none" else [f"bundles.coupling={coupling}"]
+        case = load_case(CASE, [*SQUEEZE, *extra])
+        build_case(case, d)
+        if coupling == "none":
+            (d / "constant" / "bundleProperties").unlink()
+        else:
+            aligned_bundles(d / "constant" / "bundles.csv")
+        run_case(d, progress=False)
+        bundles = d / "postProcessing" / "bundles.dat"
+        out[coupling] = (case, read_press_dat(d / "postProcessing" / "press.dat"),
+                         np.loadtxt(bundles) if bundles.exists() else None, d)
+    return out
+
+
+def test_one_way_bundles_leave_the_matrix_alone(runs):
+    _, none, _, _ = runs["none"]
+    _, one, b, _ = runs["one_way"]
+    assert np.array_equal(none["t"], one["t"])
+    assert np.max(np.abs(one["F"] / none["F"] - 1)) < 1e-9
+    assert np.all(b[:, 6:9] == 0)                           # no reaction one-way
+
+
+def test_drag_of_rigid_rods_in_extension(runs):
+    """One-way power against the exact rigid-rod dissipation, and lengths within 1 %."""
+    case, press, b, d = runs["one_way"]
+    text = (d / "constant" / "bundleProperties").read_text()
+    c_par = float(text.split("\ndragParallel")[1].split(";")[0])
+    eta = case.material.viscosity.D1 / 2
+    t = b[:, 0]
+    D = -np.interp(t, press["t"], press["hdot"]) / np.interp(t, press["t"], press["h"])
+    exact = BUNDLES * eta * c_par * D**2 * SEGMENT**3 * SEGMENTS * (SEGMENTS**2 - 1) / 12
+    ratio = b[:, 5] / exact
+    print(f"one-way power / rigid rods: {ratio.min():.4f} .. {ratio.max():.4f}")
+    assert np.all(np.abs(ratio - 1) < 0.01)
+    assert b[:, 1].max() < 0.01
+
+
+def test_two_way_press_pays_the_bundles_work(runs):
+    """dF hdot/widthScale between P and 1.08 P; the matrix gets the opposite of the drag."""
+    _, none, _, _ = runs["none"]
+    case, two, b, _ = runs["two_way"]
+    width = case.geometry.tool_width / case.numerics.foam.strip_width
+    t = b[:, 0]
+    late = t > 2e-3                    # the implicit drag settles within a few steps
+    dF = (np.interp(t, two["t"], two["F"]) - np.interp(t, none["t"], none["F"])) / width
+    work = dF * -np.interp(t, two["t"], two["hdot"])
+    ratio = work[late] / b[late, 5]
+    print(f"two-way: press work of the bundles / their dissipation {ratio.min():.4f} .. "
+          f"{ratio.max():.4f}; force {dF[late].mean() * width:.0f} N on "
+          f"{np.interp(0.02, none['t'], none['F']):.0f} N")
+    assert np.all(ratio > 0.995) and np.all(ratio < 1.08)
+    drag, reaction = b[:, 2:5], b[:, 6:9]
+    scale = b[:, 5].max() / np.abs(two["hdot"]).max()        # N, a segment drag's order
+    assert np.max(np.abs(drag + reaction)) < 1e-9 * scale
