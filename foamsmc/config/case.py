@@ -166,6 +166,8 @@ class Foam(Strict):
     write_interval: Q("time", gt=0) = 0.1
     processors: int = pydantic.Field(default=1, ge=1)
     vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)
+    # the run ends when less of the vent is open (the tool is full); 0: never
+    vent_open_to_end: float = pydantic.Field(default=0.5, ge=0, lt=1)
     air_viscosity: Q("kinematic viscosity", gt=0) = 1e-3
 
     @pydantic.model_validator(mode="after")

@@ -30,6 +30,7 @@ FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "syst
          "system/setFieldsDict", "system/decomposeParDict",
          "constant/g", "constant/transportProperties", "constant/thermalProperties",
          "constant/pressProperties", "constant/orientationProperties",
+         "constant/compactionProperties",
          "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "0/A", "Allrun")
 
 #: Planar isotropic orientation as OpenFOAM's symmTensor components (xx xy xz yy yz zz):
@@ -322,6 +323,19 @@ def _orientation_entries(case: Case, mesh: Mesh) -> dict[str, str]:
             "AInternalField": _symm_tensor_list(A)}
 
 
+#: Pairs of the sampled EOS curve in compactionProperties.
+EOS_SAMPLES = 200
+
+
+def eos_table(case: Case) -> str:
+    """The card's compaction curve p(E) as (p E) pairs from E = 0 to its last table strain:
+    smcFoam interpolates them linearly (the card's PCHIP curve to ~1e-4 of its pressure)."""
+    eos = case.material.eos
+    E = np.linspace(0.0, eos.strain[-1], EOS_SAMPLES)
+    p = eos.pressure_of_strain(E)
+    return "\n".join(f"    ({num(pi)} {num(Ei)})" for pi, Ei in zip(p, E))
+
+
 def render(case: Case) -> dict[str, str]:
     """Text of every file of the case (relative path -> text), nothing written."""
     _check_names(case)
@@ -361,6 +375,8 @@ def render(case: Case) -> dict[str, str]:
         "conductance": num(th.gap_conductance), "preheat": num(p.preheat_time),
         "internalField": _scalar_list(initial_temperature(case, mesh)),
         **_orientation_entries(case, mesh),
+        "eosName": m.compaction.table, "tensionModulus": num(m.compaction.tension_modulus),
+        "eosTable": eos_table(case), "ventOpenToEnd": num(f.vent_open_to_end),
         "closure": m.fibers.closure, "shapeFactor": num(m.fibers.shape_factor),
         "interaction": num(m.fibers.interaction), "eta2Ratio": num(m.fibers.eta2_ratio),
     }

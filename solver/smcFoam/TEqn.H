@@ -1,7 +1,7 @@
 // Energy: rho Cp (dT/dt + U.grad(T)) = div(kappa grad(T)), no viscous
 // heating; conservative form minus the continuity error of rho Cp
 {
-    rhoCpPhi = alphaPhiStep*(rhoCp1 - rhoCp2) + phi*rhoCp2;
+    rhoCpPhi = alphaPhiStep*(fvc::interpolate(rho1)*Cp1 - rhoCp2) + phi*rhoCp2;
 
     fvScalarMatrix TEqn
     (

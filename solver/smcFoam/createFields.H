@@ -77,16 +77,76 @@ immiscibleIncompressibleTwoPhaseMixture mixture(U, phi);
 volScalarField& alpha1(mixture.alpha1());
 volScalarField& alpha2(mixture.alpha2());
 
-const dimensionedScalar& rho1 = mixture.rho1();
+// The SMC's density at rest (transportProperties) and the air's
+const dimensionedScalar& rho10 = mixture.rho1();
 const dimensionedScalar& rho2 = mixture.rho2();
 
-if (mag(rho1.value() - rho2.value()) < SMALL*rho1.value())
+if (mag(rho10.value() - rho2.value()) < SMALL*rho10.value())
 {
     FatalErrorInFunction
         << "The two phases must differ in density (the SMC flux is"
         << " recovered from the mass flux)"
         << exit(FatalError);
 }
+
+// The SMC is compressible: its density follows the compaction EOS
+// (constant/compactionProperties) of its pressure; the air is not.
+compactionEOS compaction(mesh);
+if (mag(compaction.rho0() - rho10.value()) > 1e-9*rho10.value())
+{
+    FatalErrorInFunction
+        << "compactionProperties rho0 " << compaction.rho0()
+        << " differs from the SMC's rho " << rho10.value()
+        << " in transportProperties" << exit(FatalError);
+}
+
+volScalarField rho1
+(
+    IOobject
+    (
+        "rho.smc",
+        runTime.timeName(),
+        mesh,
+        IOobject::READ_IF_PRESENT,
+        IOobject::AUTO_WRITE
+    ),
+    mesh,
+    rho10,
+    calculatedFvPatchScalarField::typeName
+);
+rho1.oldTime();
+
+// drho1/dp of the EOS
+volScalarField psi1
+(
+    IOobject
+    (
+        "psi.smc",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    mesh,
+    dimensionedScalar(dimDensity/dimPressure, Zero),
+    calculatedFvPatchScalarField::typeName
+);
+
+// Rate of the SMC's volume change the phase fraction sees
+// (compressibleInterFoam's dgdt: alpha1 alpha2 (D ln rho2/Dt - D ln rho1/Dt))
+volScalarField dgdt
+(
+    IOobject
+    (
+        "dgdt",
+        runTime.timeName(),
+        mesh,
+        IOobject::READ_IF_PRESENT,
+        IOobject::AUTO_WRITE
+    ),
+    mesh,
+    dimensionedScalar(dimless/dimTime, Zero)
+);
 
 // Need to store rho for ddt(rho, U)
 volScalarField rho
@@ -172,7 +232,6 @@ const dimensionedScalar kappa2
     "kappa", dimConductivity,
     thermalProperties.subDict(mixture.phase2Name())
 );
-const dimensionedScalar rhoCp1("rhoCp1", rho1*Cp1);
 const dimensionedScalar rhoCp2("rhoCp2", rho2*Cp2);
 
 // Volumetric heat capacity of the mixture, rho Cp = sum alpha_i rho_i Cp_i
@@ -186,7 +245,7 @@ volScalarField rhoCp
         IOobject::NO_READ,
         IOobject::NO_WRITE
     ),
-    min(max(alpha1, scalar(0)), scalar(1))*(rhoCp1 - rhoCp2) + rhoCp2
+    min(max(alpha1, scalar(0)), scalar(1))*(rho1*Cp1 - rhoCp2) + rhoCp2
 );
 rhoCp.oldTime();
 

@@ -1,5 +1,6 @@
 // Compression force on a mold patch, scaled to the tool width:
-// widthScale sum_faces ((p I - tau - sigmaF).Sf).e_z, tau = 2 mu symm(grad(U)),
+// widthScale sum_faces ((p I - tau - sigmaF).Sf).e_z, tau = 2 mu D',
+// D' = dev(symm(grad(U))) (the SMC compacts),
 // sigmaF the fiber stress, > 0 when the charge pushes the top mold up.
 
 namespace Foam
@@ -18,7 +19,7 @@ inline scalar moldForce
     const vectorField& Sf = p.mesh().Sf().boundaryField()[patchi];
     const symmTensorField tau
     (
-        2*mu.boundaryField()[patchi]*symm(gradU.boundaryField()[patchi])
+        2*mu.boundaryField()[patchi]*dev(symm(gradU.boundaryField()[patchi]))
       + sigmaF.boundaryField()[patchi]
     );
     const vectorField force(p.boundaryField()[patchi]*Sf - (tau & Sf));

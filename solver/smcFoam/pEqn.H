@@ -124,12 +124,31 @@
     // Update the pressure BCs to ensure flux consistency
     constrainPressure(p_rgh, U, phiHbyA, rAtUf, MRF);
 
+    // Compressibility of the SMC (compressibleInterFoam's p_rghEqnComp1;
+    // the air is incompressible): (alpha1/rho1) D rho1/Dt with
+    // rho1 = rho1(p) of the compaction EOS, linearised in p_rgh
+    tmp<fvScalarMatrix> p_rghEqnComp1;
+    {
+        #include "rhofs.H"
+        p_rghEqnComp1 =
+            pos(alpha1)
+           *(
+                (
+                    fvc::ddt(alpha1, rho1) + fvc::div(alphaPhiStep*rho1f)
+                )/rho1
+              - fvc::ddt(alpha1) - fvc::div(alphaPhiStep)
+              + (alpha1*psi1/rho1)*correction(fvm::ddt(p_rgh))
+            );
+    }
+
     while (pimple.correctNonOrthogonal())
     {
-        fvScalarMatrix p_rghEqn
+        fvScalarMatrix p_rghEqnIncomp
         (
-            fvm::laplacian(rAtUf, p_rgh) == fvc::div(phiHbyA)
+            fvc::div(phiHbyA) - fvm::laplacian(rAtUf, p_rgh)
         );
+
+        fvScalarMatrix p_rghEqn(p_rghEqnComp1() + p_rghEqnIncomp);
 
         p_rghEqn.setReference(pRefCell, getRefCellValue(p_rgh, pRefCell));
 
@@ -137,11 +156,14 @@
 
         if (pimple.finalNonOrthogonalIter())
         {
-            phi = phiHbyA - p_rghEqn.flux();
+            dgdt = -alpha2*(p_rghEqnComp1() & p_rgh);
+
+            phi = phiHbyA + p_rghEqnIncomp.flux();
 
             p_rgh.relax();
 
-            U = HbyA + rAtU()*fvc::reconstruct((phig - p_rghEqn.flux())/rAtUf);
+            U = HbyA
+              + rAtU()*fvc::reconstruct((phig + p_rghEqnIncomp.flux())/rAtUf);
             U.correctBoundaryConditions();
             fvOptions.correct(U);
         }
@@ -161,6 +183,22 @@
     fvc::makeRelative(phi, U);
 
     p == p_rgh + rho*gh;
+
+    // The SMC's density at its pressure: the EOS pressure is p less the
+    // isotropic fiber stress the pressure carries (UEqn.H),
+    // p_EOS = p - eta2 (A:D)/3 in the SMC
+    {
+        volScalarField pEOS("pEOS", p);
+        if (orientation.fiberStress())
+        {
+            const volScalarField smc(min(max(alpha1, scalar(0)), scalar(1)));
+            pEOS -=
+                smc*orientation.eta2Ratio()*mu
+               *(A && symm(fvc::grad(U)))/3;
+        }
+        compaction.correct(pEOS, rho1, psi1);
+        rho = alpha1*rho1 + alpha2*rho2;
+    }
 
     if (p_rgh.needReference())
     {

@@ -2,7 +2,7 @@
 // the controller decides the closing speed of the next step.
 //
 // F = widthScale sum_topMold ((p I - tau - sigmaF).Sf).e_z, tau = 2 mu
-// symm(grad(U)), sigmaF the fiber stress: the push of the charge on the top
+// dev(symm(grad(U))), sigmaF the fiber stress: the push of the charge on the top
 // mold, > 0 in compression.
 // Mold pressure at a sensor = -sigma_zz = p - tau_zz - sigmaF_zz on the
 // bottom mold, 0 on faces with alpha_f < 0.5. gradU: smcFoam.C, at the end
@@ -28,7 +28,8 @@
                 if (alphab[facei] >= 0.5)
                 {
                     sum +=
-                        pb[facei] - 2*mub[facei]*gradUb[facei].zz()
+                        pb[facei]
+                      - 2*mub[facei]*dev(symm(gradUb[facei])).zz()
                       - sigmaFb[facei].zz();
                 }
                 ++n;
@@ -40,15 +41,20 @@
     }
 
     const scalarField smcV(alpha1.primitiveField()*mesh.V().field());
-    const scalar smcMass = press.widthScale()*rho1.value()*gSum(smcV);
+    const scalar smcMass =
+        press.widthScale()*gSum(smcV*rho1.primitiveField());
 
     // Orientation of the whole charge: SMC-volume average of A
     const symmTensor Aavg =
         gSum(smcV*A.primitiveField())/max(gSum(smcV), VSMALL);
 
     smcOut +=
-        press.widthScale()*rho1.value()
-       *gSum(alphaPhiStep.boundaryField()[ventPatchi])
+        press.widthScale()
+       *gSum
+        (
+            alphaPhiStep.boundaryField()[ventPatchi]
+           *rho1.boundaryField()[ventPatchi]
+        )
        *runTime.deltaTValue();
 
     const word mode = press.mode();
@@ -59,6 +65,7 @@
         << ", F = " << F
         << ", mode = " << mode
         << ", smcMass = " << smcMass
+        << ", smcVolume = " << press.widthScale()*gSum(smcV)
         << ", smcOut = " << smcOut << endl;
 
     if (pressFilePtr.valid())

@@ -42,6 +42,7 @@ Description
 #include "pressController.H"
 #include "fiberOrientation.H"
 #include "bundleCloud.H"
+#include "compactionEOS.H"
 #include "pressPimpleControl.H"
 #include "moldForce.H"
 #include "mixedFvPatchFields.H"
@@ -136,6 +137,11 @@ int main(int argc, char *argv[])
         #include "alphaCourantNo.H"
         #include "setDeltaT.H"
 
+        // The flux divergence of the last step (the SMC's compaction) for
+        // correctPhi after the mold motion; taken before the time index
+        // moves on (fvMesh::phi() is zero after it until the mesh moves)
+        const volScalarField divU0("divU0", fvc::div(fvc::absolute(phi, U)));
+
         ++runTime;
 
         Info<< "Time = " << runTime.timeName() << nl << endl;
@@ -154,7 +160,20 @@ int main(int argc, char *argv[])
             if (pimple.firstIter() || alphaOuterCorrectors)
             {
                 #include "alphaControls.H"
+                {
+                    const scalarField dv(fvc::div(phi + mesh.phi())().primitiveField()*mesh.V());
+                    Info<< "DEBUG moving " << mesh.moving() << " sum divU V " << gSum(dv)
+                        << " sum|divU V| " << gSum(mag(dv)) << " sum dgdt V " << gSum(dgdt.primitiveField()*mesh.V())
+                        << " sum alpha V before " << gSum(alpha1.primitiveField()*mesh.V()) << endl;
+                }
                 #include "alphaEqnSubCycle.H"
+                Info<< "DEBUG sum alpha V after " << gSum(alpha1.primitiveField()*mesh.V()) << endl;
+
+                // Step-averaged SMC volume flux, recovered from the mass
+                // flux of the alpha sub-cycles (same rho1f as alphaEqn.H):
+                // rhoPhi = alphaPhi (rho1f - rho2) + phi rho2
+                alphaPhiStep =
+                    (rhoPhi - phi*rho2)/(fvc::interpolate(rho1) - rho2);
 
                 mixture.correct();
             }

@@ -26,10 +26,7 @@
             }
         }
     }
-    rhoCp = limitedAlpha1*(rhoCp1 - rhoCp2) + rhoCp2;
+    rhoCp = limitedAlpha1*(rho1*Cp1 - rhoCp2) + rhoCp2;
     kappa = limitedAlpha1*(kappa1 - kappa2) + kappa2;
 
-    // Step-averaged SMC volume flux, recovered from the mass flux of the
-    // alpha sub-cycles: rhoPhi = alphaPhi (rho1 - rho2) + phi rho2
-    alphaPhiStep = (rhoPhi - phi*rho2)/(rho1 - rho2);
 }
