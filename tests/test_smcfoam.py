@@ -23,11 +23,12 @@ CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
 NEWTONIAN = ["material.viscosity.n=1", "material.viscosity.alpha1=0"]
 # Fibers without stress (eta2/eta ~ 1e-6; their orientation still evolves).
 NO_FIBERS = ["material.fibers.volume_fraction=1e-9"]
-# What the 1D model needs to solve the same problem: a stiff EOS (1e4 bar at 1 % compaction)
-# and no fiber stress.
-ONED_ALIKE = ["material.compaction.table=stiff",
-              "material.compaction.tables.stiff.hencky_strain=[0, -0.01]",
-              "material.compaction.tables.stiff.pressure=[0, 10000]", *NO_FIBERS]
+# A stiff EOS (1e4 bar at 1 % compaction): the SMC as good as incompressible, for the
+# incompressible exact solutions; and what the 1D model needs to solve the same problem.
+STIFF = ["material.compaction.table=stiff",
+         "material.compaction.tables.stiff.hencky_strain=[0, -0.01]",
+         "material.compaction.tables.stiff.pressure=[0, 10000]"]
+ONED_ALIKE = [*STIFF, *NO_FIBERS]
 FRICTIONLESS = ["material.friction.lambda=0 Pa s/m"]
 
 needs_smcfoam = pytest.mark.skipif(
@@ -36,8 +37,13 @@ needs_smcfoam = pytest.mark.skipif(
 pytestmark = needs_smcfoam
 
 
-def tiny(*overrides):
-    return load_case(CASE, [*NEWTONIAN, *overrides])
+# The incompressible SMC of the exact solutions 6.2 and 6.3 (smcFoam without compaction).
+INCOMPRESSIBLE = ["numerics.foam.compaction=false"]
+
+
+def tiny(*overrides, compressible: bool = False):
+    """The tiny strip, Newtonian; smcFoam's SMC incompressible unless compressible."""
+    return load_case(CASE, [*NEWTONIAN, *([] if compressible else INCOMPRESSIBLE), *overrides])
 
 
 def eta(case) -> float:
@@ -265,18 +271,22 @@ def fiber_squeeze(tmp_path, max_delta_t: str):
 
 def test_squeeze_with_fiber_stress_and_time_step_convergence(tmp_path):
     """Physics notes 6.2 with the fiber stress at the card's eta2/eta ~ 2490 (the force ~235
-    times the paste's alone): within 3 % at every step, stable, and closer as the time step
-    halves (the explicit fiber stress and orientation converge in time)."""
-    errs = {}
+    times the paste's alone): within 3 % at every step, stable, and the same answer as the
+    time step halves (the explicit fiber stress and orientation converge in time: what is
+    left, ~1 %, is the mesh's, the same at both steps)."""
+    errs, runs = {}, {}
     for dt in ("2.5 ms", "1.25 ms"):
         case, p, err = fiber_squeeze(tmp_path, dt)
-        errs[dt] = np.abs(err).max()
+        errs[dt], runs[dt] = np.abs(err).max(), (p, err)
         assert np.all(np.isfinite(p["F"])) and len(p["F"]) > 20
     assert case.material.fibers.eta2_ratio > 2000
+    (p1, e1), (p2, e2) = runs["2.5 ms"], runs["1.25 ms"]
+    late = p1["t"] > 5e-3
+    change = np.abs(np.interp(p1["t"][late], p2["t"], e2) - e1[late]).max()
     print("\n6.2 with fiber stress: max force error " + ", ".join(
-        f"{e:.2e} at dt {dt}" for dt, e in errs.items()))
+        f"{e:.2e} at dt {dt}" for dt, e in errs.items()) + f"; change on halving dt {change:.1e}")
     assert max(errs.values()) < 0.03
-    assert errs["1.25 ms"] < errs["2.5 ms"]
+    assert change < 3e-3
 
 
 def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):

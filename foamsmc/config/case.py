@@ -162,6 +162,10 @@ class Foam(Strict):
     max_delta_t: Q("time", gt=0) = 1e-3
     outer_correctors: int = pydantic.Field(default=60, ge=1)  # PIMPLE cap per time step
     force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # F change over 5 its
+    # the SMC compacts by the card's EOS (false: incompressible, the exact solutions' SMC)
+    compaction: bool = True
+    # under-relaxation of p_rgh per outer iteration (U's is set per cell, see fvSolution)
+    pressure_relaxation: float = pydantic.Field(default=0.3, gt=0, le=1)
     end_after_switch: Optional[Q("time", gt=0)] = None    # default output.end_after_switch
     write_interval: Q("time", gt=0) = 0.1
     processors: int = pydantic.Field(default=1, ge=1)

@@ -354,6 +354,7 @@ def render(case: Case) -> dict[str, str]:
         "writeInterval": num(f.write_interval), "maxCo": num(f.max_courant),
         "maxDeltaT": num(f.max_delta_t),
         "nOuter": str(f.outer_correctors), "forceTolerance": num(f.force_tolerance),
+        "pRelaxation": num(f.pressure_relaxation),
         "boxMin": vec([-c for c in margin]),
         "boxMax": vec((g.stack_length, margin[1], 2 * margin[2])),
         "n": str(f.processors),
@@ -376,7 +377,7 @@ def render(case: Case) -> dict[str, str]:
         "internalField": _scalar_list(initial_temperature(case, mesh)),
         **_orientation_entries(case, mesh),
         "eosName": m.compaction.table, "tensionModulus": num(m.compaction.tension_modulus),
-        "eosTable": eos_table(case), "ventOpenToEnd": num(f.vent_open_to_end),
+        "eosTable": eos_table(case), "incompressible": "no" if f.compaction else "yes", "ventOpenToEnd": num(f.vent_open_to_end),
         "closure": m.fibers.closure, "shapeFactor": num(m.fibers.shape_factor),
         "interaction": num(m.fibers.interaction), "eta2Ratio": num(m.fibers.eta2_ratio),
     }

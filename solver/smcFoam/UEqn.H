@@ -59,7 +59,62 @@
         UEqn -= bundles->reaction(U);
     }
 
-    UEqn.relax();
+    // Under-relaxation of the cell diagonal only. fvMatrix::relax also adds,
+    // at every boundary face, the largest component of the face's implicit
+    // coefficient to the diagonal of all components (and the same times the
+    // current U to the source): at the molds' slip faces the wall-normal
+    // coefficient, ~eta/(delta/2), then pins the tangential velocity of the
+    // wall cells to its last value, even at factor 1. Across the thin gap
+    // that froze the plug modes, which carry the SMC's compaction: the
+    // interior never felt the front and compacted nowhere.
+    {
+        const word name(U.select(pimple.finalInnerIter()));
+        if (pimple.dict().lookupOrDefault<word>("relaxation", "gap") == "openfoam")
+        {
+            UEqn.relax();
+        }
+        else if (mesh.relaxEquation(name))
+        {
+            const scalar factor = mesh.equationRelaxationFactor(name);
+            scalarField& D = UEqn.diag();
+            scalarField Drelax(D);
+            if (pimple.dict().lookupOrDefault<word>("relaxation", "gap") == "gap")
+            {
+                const labelUList& own = mesh.owner();
+                const labelUList& nei = mesh.neighbour();
+                const scalarField& upper = UEqn.upper();
+                const scalarField& lower =
+                    UEqn.hasLower() ? UEqn.lower() : UEqn.upper();
+                const vectorField& Sf = mesh.Sf().primitiveField();
+                const scalarField& magSf = mesh.magSf().primitiveField();
+                forAll(own, facei)
+                {
+                    const scalar w = sqr(Sf[facei].z()/magSf[facei]);
+                    Drelax[own[facei]] -= w*mag(upper[facei]);
+                    Drelax[nei[facei]] -= w*mag(lower[facei]);
+                }
+                Drelax = max(Drelax, 0.0);
+            }
+            // per cell: full relaxation where the SMC is stiff (or air),
+            // none where it compacts freely over a step: beta = K dt/eta
+            scalarField f(D.size(), factor);
+            if (pimple.dict().lookupOrDefault<bool>("compactionRelaxation", true))
+            {
+                const scalar dt = runTime.deltaTValue();
+                forAll(f, celli)
+                {
+                    const scalar a = min(max(alpha1[celli], scalar(0)), scalar(1));
+                    const scalar K = rho1[celli]/max(psi1[celli], 1e-30);
+                    const scalar beta = K*dt/mu[celli];
+                    const scalar stiff = (1 - a) + a*beta/(1 + beta);
+                    f[celli] = 1 - (1 - factor)*stiff;
+                }
+            }
+            const scalarField extra((1/f - 1)*Drelax);
+            D += extra;
+            UEqn.source() += extra*U.primitiveField();
+        }
+    }
 
     fvOptions.constrain(UEqn);
 

@@ -160,14 +160,7 @@ int main(int argc, char *argv[])
             if (pimple.firstIter() || alphaOuterCorrectors)
             {
                 #include "alphaControls.H"
-                {
-                    const scalarField dv(fvc::div(phi + mesh.phi())().primitiveField()*mesh.V());
-                    Info<< "DEBUG moving " << mesh.moving() << " sum divU V " << gSum(dv)
-                        << " sum|divU V| " << gSum(mag(dv)) << " sum dgdt V " << gSum(dgdt.primitiveField()*mesh.V())
-                        << " sum alpha V before " << gSum(alpha1.primitiveField()*mesh.V()) << endl;
-                }
                 #include "alphaEqnSubCycle.H"
-                Info<< "DEBUG sum alpha V after " << gSum(alpha1.primitiveField()*mesh.V()) << endl;
 
                 // Step-averaged SMC volume flux, recovered from the mass
                 // flux of the alpha sub-cycles (same rho1f as alphaEqn.H):

@@ -29,8 +29,20 @@ Foam::compactionEOS::compactionEOS(const objectRegistry& obr)
         )
     ),
     rho0_(get<scalar>("rho0")),
-    tensionModulus_(lookupOrDefault<scalar>("tensionModulus", 0))
+    tensionModulus_(lookupOrDefault<scalar>("tensionModulus", 0)),
+    incompressible_(lookupOrDefault<bool>("incompressible", false))
 {
+    if (incompressible_)
+    {
+        if (rho0_ <= 0)
+        {
+            FatalIOErrorInFunction(*this)
+                << "compactionProperties: expected rho0 > 0" << exit(FatalIOError);
+        }
+        Info<< "Compaction EOS: none, the SMC is incompressible" << endl;
+        return;
+    }
+
     const List<Tuple2<scalar, scalar>> table
     (
         get<List<Tuple2<scalar, scalar>>>("table")
@@ -79,6 +91,10 @@ Foam::compactionEOS::compactionEOS(const objectRegistry& obr)
 
 Foam::scalar Foam::compactionEOS::strain(const scalar p) const
 {
+    if (incompressible_)
+    {
+        return 0;
+    }
     if (p <= 0)
     {
         return tensionModulus_ > 0 ? -p/tensionModulus_ : 0;
@@ -96,6 +112,10 @@ Foam::scalar Foam::compactionEOS::strain(const scalar p) const
 
 Foam::scalar Foam::compactionEOS::dStrainDp(const scalar p) const
 {
+    if (incompressible_)
+    {
+        return 0;
+    }
     if (p <= 0)
     {
         return tensionModulus_ > 0 ? -1/tensionModulus_ : 0;
@@ -123,7 +143,8 @@ void Foam::compactionEOS::correct
     // p = 0 from both sides (with psi = 0 there the SMC went into tension:
     // -0.36 bar on a squeeze that needs +0.32 bar). At convergence rho is
     // the EOS's on either side.
-    const scalar pKink = tensionModulus_ > 0 ? -GREAT : 0.5*p_[1];
+    const scalar pKink =
+        tensionModulus_ > 0 || incompressible_ ? -GREAT : 0.5*p_[1];
     forAll(p, celli)
     {
         rho[celli] = this->rho(p[celli]);

@@ -13,13 +13,15 @@ Description
     (monotone, PCHIP or linear) curve as (p E) pairs; between them E(p) is
     linear, beyond the last pair it continues with the last slope, and below
     p = 0 the material carries no tension: E = -p/tensionModulus, or E = 0
-    (rho = rho0) with tensionModulus 0.
+    (rho = rho0) with tensionModulus 0. With incompressible yes the SMC keeps
+    rho0 (psi = 0: the pressure is the constraint's, as in interFoam).
 
 Usage
     constant/compactionProperties:
     \verbatim
     rho0            1480;           // kg/m3, the stack's density
     tensionModulus  0;              // Pa
+    incompressible  no;             // optional; yes: rho = rho0, no table needed
     table           ( (0 0) (631000 -0.0668) ... );   // (p E), p increasing
     \endverbatim
 
@@ -50,6 +52,7 @@ class compactionEOS
 
         scalar rho0_;
         scalar tensionModulus_;
+        bool incompressible_;
         scalarList p_;
         scalarList E_;
 
@@ -72,6 +75,8 @@ public:
     // Member Functions
 
         scalar rho0() const { return rho0_; }
+
+        bool incompressible() const { return incompressible_; }
 
         //- Hencky strain E(p) <= 0 (p in Pa)
         scalar strain(const scalar p) const;
