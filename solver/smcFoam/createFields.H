@@ -77,6 +77,11 @@ immiscibleIncompressibleTwoPhaseMixture mixture(U, phi);
 volScalarField& alpha1(mixture.alpha1());
 volScalarField& alpha2(mixture.alpha2());
 
+// The phase fraction on the boundary from the cells (0/alpha.smc carries the
+// air's 0 at the vent, while a charge that fills the mold closes it)
+alpha1.correctBoundaryConditions();
+alpha2 = 1.0 - alpha1;
+
 // The SMC's density at rest (transportProperties) and the air's
 const dimensionedScalar& rho10 = mixture.rho1();
 const dimensionedScalar& rho2 = mixture.rho2();
@@ -330,6 +335,14 @@ if (p_rgh.needReference())
         pRefValue - getRefCellValue(p, pRefCell)
     );
     p_rgh = p - rho*gh;
+}
+
+// The SMC's compressibility at the start, for the first pressure equation (with
+// psi1 = 0 a charge that fills a closed mold would be incompressible against the
+// closing mold); rho1 stays as read (a restart's is the EOS's of its p)
+{
+    volScalarField rho1Start("rho1Start", rho1);
+    compaction.correct(p, rho1Start, psi1);
 }
 
 mesh.setFluxRequired(p_rgh.name());

@@ -7,11 +7,16 @@
 // frictionless squeeze of a plug, u = -hdot x/h, w = hdot z/h, is itself a
 // potential flow, so the potential flow of the mold motion (CorrectPhi of
 // the boundary fluxes, as potentialFoam) is a close initial field.
-// PIMPLE entry initialisePotentialFlow (default yes); only when U is zero.
+// PIMPLE entry initialisePotentialFlow (default yes); only when U is zero
+// and the vent is open somewhere (a charge that fills the mold compacts
+// instead: its potential flow would leave through the closed vent).
+const bool ventOpen =
+    gMax(1 - alpha1.boundaryField()[ventPatchi]) > 0.5;
 if
 (
     pimple.dict().lookupOrDefault("initialisePotentialFlow", true)
  && gMax(mag(U.primitiveField())()) == 0
+ && ventOpen
 )
 {
     Info<< "Initialising U with the potential flow of the mold motion"

@@ -1,0 +1,109 @@
+"""smcFoam's compressible SMC (issue 5 §1) against exact solutions on the tiny strip: the card's
+compaction EOS, Newtonian isothermal paste (eta = D1/2), no fiber stress.
+
+- Physics notes 6.4, the charge filling the whole mold: the mold pressure is
+  p_EOS(ln(h/h0)) + (4/3) eta |hdot|/h everywhere, and no SMC leaves.
+- A frictionless strip that compacts while it spreads. Uniform in x: with sigma_xx = 0 at the
+  free front, -p + (2/3) eta (2 D_xx - D_zz) = 0, so D_xx = 3p/(4 eta) + D_zz/2 with
+  D_zz = hdot/h, the Hencky strain E = ln(rho0/rho) follows dE/dt = D_xx + D_zz, the stack
+  length dX/dt = D_xx X and the press force F = W X (p - (2/3) eta (2 D_zz - D_xx)) with
+  p = p_EOS(E): an ODE (scipy), independent of both the 3D and the 1D model.
+"""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from foamsmc.config.case import load_case
+from foamsmc.foam import build_case, run_case
+from foamsmc.foam.post import read_press_dat
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
+PASTE = ["material.viscosity.n=1", "material.viscosity.alpha1=0",
+         "material.fibers.volume_fraction=1e-9"]
+
+pytestmark = pytest.mark.skipif(
+    shutil.which("blockMesh") is None and not Path("/usr/bin/blockMesh").exists(),
+    reason="OpenFOAM is not installed (./Alltest installs it and builds smcFoam)")
+
+
+def run(d: Path, *overrides):
+    case = load_case(CASE, [*PASTE, *overrides])
+    build_case(case, d)
+    run_case(d, progress=False)
+    return case, read_press_dat(d / "postProcessing" / "press.dat")
+
+
+def test_full_mold_compaction_follows_the_eos(tmp_path):
+    """Physics notes 6.4: the sensors read p_EOS(ln(h/h0)) + (4/3) eta |hdot|/h within 2 %
+    once the flow has started from rest (after 2 ms, 4 % of the run), and the SMC's mass
+    stays."""
+    case, p = run(tmp_path / "full", "geometry.stack_length=200 mm",
+                  "numerics.foam.vent_open_to_end=0")
+    g, eta = case.geometry, case.material.viscosity.D1 / 2
+    assert g.stack_length == g.tool_length
+    h, hdot = p["h"], p["hdot"]
+    E = np.log(h / g.stack_height)
+    exact = case.material.eos.pressure_of_strain(E) + 4 / 3 * eta * np.abs(hdot) / h
+    started = p["t"] > 2e-3
+    errs = {n: np.abs(p[f"p_{n}"][started] / exact[started] - 1).max() for n in g.sensors}
+    mass = np.abs(p["smcMass"] / p["smcMass"][0] - 1).max()
+    print(f"\n6.4 smcFoam: rho/rho0 up to {np.exp(-E[-1]):.4f}, EOS pressure "
+          f"{exact[-1] / 1e3:.1f} kPa at the end; sensor errors "
+          + ", ".join(f"{n} {e:.2e}" for n, e in errs.items()) + f"; mass {mass:.1e}")
+    assert E[-1] < -0.01                                  # compacted by more than 1 %
+    assert max(errs.values()) < 0.02
+    assert mass < 1e-3
+
+
+def compacting_squeeze(case, t_out: np.ndarray) -> np.ndarray:
+    """Press force (N) of the uniformly compacting frictionless strip (module docstring)."""
+    g, eos = case.geometry, case.material.eos
+    eta = case.material.viscosity.D1 / 2
+    hdot = case.press.profile[0][1]                      # velocity control throughout
+    h0 = g.stack_height
+
+    def state(t, y):
+        E, X = y
+        h = h0 + hdot * t
+        Dzz = hdot / h
+        p = float(eos.pressure_of_strain(E)) if E < 0 else 0.0
+        return p, Dzz, 0.75 * p / eta + Dzz / 2
+
+    def rhs(t, y):
+        _, Dzz, Dxx = state(t, y)
+        return [Dxx + Dzz, Dxx * y[1]]
+
+    sol = solve_ivp(rhs, (0, t_out.max()), [0.0, g.stack_length], dense_output=True,
+                    rtol=1e-10, atol=1e-14, max_step=1e-4)
+    F = []
+    for t in t_out:
+        y = sol.sol(t)
+        p, Dzz, Dxx = state(t, y)
+        F.append(g.tool_width * y[1] * (p - 2 * eta * (2 * Dzz - Dxx) / 3))
+    return np.array(F)
+
+
+def test_compacting_squeeze_against_the_exact_ode(tmp_path):
+    """The strip compacts while it spreads (the 1D model's problem with plug flow exact):
+    press force within 3.5 % of the ODE once started (after 2 ms: the run starts from the
+    incompressible potential flow, 4 times the compacting force), SMC mass within 0.1 %."""
+    case, p = run(tmp_path / "squeeze", "material.friction.lambda=0 Pa s/m")
+    t = p["t"]
+    exact = compacting_squeeze(case, t)
+    started = t > 2e-3
+    err = p["F"][started] / exact[started] - 1
+    mass = np.abs(p["smcMass"] / p["smcMass"][0] - 1).max()
+    incompressible = 4 * case.material.viscosity.D1 / 2 * 1e-3 * case.geometry.tool_width \
+        * case.geometry.stack_length / case.geometry.stack_height
+    print(f"\ncompacting squeeze: force {p['F'][-1]:.0f} N against the ODE's {exact[-1]:.0f} N "
+          f"(incompressible: {incompressible:.0f} N at the start); max error "
+          f"{np.abs(err).max():.2e} over {started.sum()} steps after 2 ms (first step "
+          f"{p['F'][0] / exact[0] - 1:+.2f}); mass {mass:.1e}")
+    assert exact[0] < 0.3 * incompressible                # the compaction matters here
+    assert np.abs(err).max() < 0.035
+    assert mass < 1e-3
