@@ -104,3 +104,33 @@ def test_two_way_press_pays_the_bundles_work(runs):
     drag, reaction = b[:, 2:5], b[:, 6:9]
     scale = b[:, 5].max() / np.abs(two["hdot"]).max()        # N, a segment drag's order
     assert np.max(np.abs(drag + reaction)) < 1e-9 * scale
+
+
+def test_post_writes_the_bundle_results(runs):
+    """foamsmc post on the two-way run: the bundles' orientation over time and on the cells
+    (length-weighted), their volume on the cells equal to theirs, their top view and VTU."""
+    from foamsmc.bundles.results import read_csv
+    from foamsmc.foam.post import post_case
+    from foamsmc.tables import read_csv as read_table
+
+    case, press, _, d = runs["two_way"]
+    out = post_case(d, oned=False)
+    series = read_table(out / "bundles_timeseries.csv")
+    assert series["t_s"][0] == 0 and series["t_s"][-1] == pytest.approx(press["t"][-1])
+    # rods along the stretching direction stay along it, inextensible
+    assert np.all(series["Axx"] > 1 - 1e-9)
+    assert np.abs(series["total_length_m"] / series["total_length_m"][0] - 1).max() < 1e-6
+    cells = read_table(out / "bundles_cells.csv")
+    last = read_csv(d / f"{press['t'][-1]:g}" / "bundles.csv", case.material.fibers.bundle_area)
+    from foamsmc.foam.build import Mesh
+    h = press["h"][-1]
+    volumes = Mesh.from_case(case).volumes() * h / case.geometry.stack_height
+    assert np.sum(cells["fiber_fraction"] * volumes) == pytest.approx(last.fiber_volume(),
+                                                                       rel=1e-9)
+    weight = cells["fiber_fraction"] * volumes
+    assert np.sum(weight * cells["Axx"]) / weight.sum() == pytest.approx(series["Axx"][-1],
+                                                                          rel=1e-9)
+    assert (out / "bundles_top.png").stat().st_size > 10_000
+    assert (out / f"bundles_{press['t'][-1]:g}.vtu").is_file()
+    text = (out / "summary.txt").read_text()
+    assert f"{BUNDLES} at t =" in text and "x the matrix" in text

@@ -7,11 +7,12 @@ from __future__ import annotations
 import numpy as np
 
 
-def cell_fields(bundles, mesh) -> tuple[np.ndarray, np.ndarray]:
+def cell_fields(bundles, mesh, scale_z: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """(A (N, 3, 3), fiber volume fraction (N,)) on ``mesh`` (foamsmc.foam.build.Mesh),
-    cells in blockMesh's order; segments outside the mesh are left out."""
+    cells in blockMesh's order; segments outside the mesh are left out.  ``scale_z``: the mesh
+    as smcFoam has closed it, its z (and cell volumes) times ``scale_z`` = h/h0."""
     d = bundles.segments()
-    cell = mesh.locate(bundles.midpoints())
+    cell = mesh.locate(bundles.midpoints() * np.array([1.0, 1.0, 1.0 / scale_z]))
     keep = cell >= 0
     d, cell = d[keep], cell[keep]
     lengths = np.linalg.norm(d, axis=1)
@@ -21,4 +22,4 @@ def cell_fields(bundles, mesh) -> tuple[np.ndarray, np.ndarray]:
     np.add.at(A, cell, pp)
     total = np.bincount(cell, lengths, minlength=n)
     A /= np.where(total > 0, total, 1.0)[:, None, None]
-    return A, bundles.area * total / mesh.volumes()
+    return A, bundles.area * total / (mesh.volumes() * scale_z)

@@ -6,6 +6,7 @@ DIR/results/timeseries.csv with the 1D model's column names and units where they
 and smcOut (g: the SMC in the domain and through the vent, for the whole tool width), the
 paper-style figure (results.png), the 1D model of the same case (results/oned/) and both
 in one figure (results_vs_oned.png), and summary.txt with the SMC lost through the vent.
+A run with bundles adds their results (foamsmc.bundles.results).
 """
 
 from __future__ import annotations
@@ -219,6 +220,9 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
         plots.save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(result))], case),
               out / "results_vs_oned.png")
     text = summary(data, case, d)
+    if (d / "constant" / "bundleProperties").is_file():      # a run with bundles (issue 6)
+        from foamsmc.bundles import results as bundle_results
+        text += "\n" + "\n".join(bundle_results.post(d, case, data, out))
     (out / "summary.txt").write_text(text + "\n")
     if vent_loss(data) >= MAX_VENT_LOSS:
         warnings.warn(f"{d}: {vent_loss(data) * 100:.3f} % of the SMC left through the vent "
