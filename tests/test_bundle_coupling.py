@@ -134,3 +134,42 @@ def test_post_writes_the_bundle_results(runs):
     assert (out / f"bundles_{press['t'][-1]:g}.vtu").is_file()
     text = (out / "summary.txt").read_text()
     assert f"{BUNDLES} at t =" in text and "x the matrix" in text
+
+
+def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
+    """The tiny strip with the card's whole bundle population (~14 000 bundles, two-way,
+    tagged second sheet) as a user runs it: build-case, DIR/Allrun, post. The bundles carry
+    the fiber stress (the orientation-tensor one is off), stay between the molds and keep
+    their lengths; post puts their volume on the cells."""
+    import subprocess
+
+    from foamsmc.bundles.results import read_csv
+    from foamsmc.cli import main
+    from foamsmc.foam.build import Mesh
+    from foamsmc.tables import read_csv as read_table
+
+    d = tmp_path / "bundles"
+    sets = ["bundles.seed=1", "bundles.tagged=[2]", "output.max_time=10 ms",
+            "numerics.foam.write_interval=5 ms"]
+    assert main(["build-case", str(CASE), "-o", str(d),
+                 *[a for s in sets for a in ("--set", s)]]) == 0
+    assert "eta2Ratio       0;" in (d / "constant" / "orientationProperties").read_text()
+    proc = subprocess.run([str(d / "Allrun")], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr + (d / "log.smcFoam").read_text()[-3000:]
+    assert main(["post", str(d), "--no-oned"]) == 0
+    case = load_case(d / "case.yaml")
+    press = read_press_dat(d / "postProcessing" / "press.dat")
+    series = read_table(d / "results" / "bundles_timeseries.csv")
+    assert len(series["t_s"]) >= 3 and series["t_s"][-1] == pytest.approx(0.01)
+    last = read_csv(d / "0.01" / "bundles.csv", case.material.fibers.bundle_area)
+    assert last.count > 10_000 and last.tagged.sum() > 0.2 * last.count
+    R, h = case.material.fibers.radius, press["h"][-1]
+    z = last.nodes[:, 2]
+    assert z.min() >= R * (1 - 1e-9) and z.max() <= h - R * (1 - 1e-9)
+    b = np.loadtxt(d / "postProcessing" / "bundles.dat")
+    assert b[:, 1].max() < 0.01                                  # lengths within 1 %
+    cells = read_table(d / "results" / "bundles_cells.csv")
+    volumes = Mesh.from_case(case).volumes() * h / case.geometry.stack_height
+    inside = np.sum(cells["fiber_fraction"] * volumes)
+    assert inside == pytest.approx(last.fiber_volume(), rel=0.01)  # a few cut at the sides
+    assert "CPU seconds" in (d / "results" / "summary.txt").read_text()

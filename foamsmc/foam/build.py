@@ -336,6 +336,14 @@ def eos_table(case: Case) -> str:
     return "\n".join(f"    ({num(pi)} {num(Ei)})" for pi, Ei in zip(p, E))
 
 
+def fiber_stress_ratio(case: Case) -> float:
+    """eta2/eta of smcFoam's orientation-tensor fiber stress: the card's, or 0 when two-way
+    coupled bundles carry the fibers' stress themselves (it would count twice)."""
+    if case.bundles is not None and case.bundles.coupling == "two_way":
+        return 0.0
+    return case.material.fibers.eta2_ratio
+
+
 def render(case: Case) -> dict[str, str]:
     """Text of every file of the case (relative path -> text), nothing written."""
     _check_names(case)
@@ -379,7 +387,7 @@ def render(case: Case) -> dict[str, str]:
         "eosName": m.compaction.table, "tensionModulus": num(m.compaction.tension_modulus),
         "eosTable": eos_table(case), "incompressible": "no" if f.compaction else "yes", "ventOpenToEnd": num(f.vent_open_to_end),
         "closure": m.fibers.closure, "shapeFactor": num(m.fibers.shape_factor),
-        "interaction": num(m.fibers.interaction), "eta2Ratio": num(m.fibers.eta2_ratio),
+        "interaction": num(m.fibers.interaction), "eta2Ratio": num(fiber_stress_ratio(case)),
     }
     return {name: _render(name, values) for name in FILES}
 
