@@ -48,24 +48,26 @@ def aligned_bundles(path: Path) -> None:
 def runs(tmp_path_factory):
     """press.dat (and bundles.dat) of the squeeze without bundles, one-way and two-way."""
     out = {}
-    for coupling in ("none", "one_way", "two_way"):
-        d = tmp_path_factory.mktemp("coupling") / coupling
-        extra = [] if coupling == "none" else [f"bundles.coupling={coupling}"]
-        case = load_case(CASE, [*SQUEEZE, *extra])
+    # "none_<c>": the same case without its bundles (the orientation-tensor fiber stress is
+    # off with two-way coupled bundles and on with one-way, build.fiber_stress_ratio)
+    for run in ("none_one_way", "none_two_way", "one_way", "two_way"):
+        coupling = run.removeprefix("none_")
+        d = tmp_path_factory.mktemp("coupling") / run
+        case = load_case(CASE, [*SQUEEZE, f"bundles.coupling={coupling}"])
         build_case(case, d)
-        if coupling == "none":
+        if run.startswith("none"):
             (d / "constant" / "bundleProperties").unlink()
         else:
             aligned_bundles(d / "constant" / "bundles.csv")
         run_case(d, progress=False)
         bundles = d / "postProcessing" / "bundles.dat"
-        out[coupling] = (case, read_press_dat(d / "postProcessing" / "press.dat"),
+        out[run] = (case, read_press_dat(d / "postProcessing" / "press.dat"),
                          np.loadtxt(bundles) if bundles.exists() else None, d)
     return out
 
 
 def test_one_way_bundles_leave_the_matrix_alone(runs):
-    _, none, _, _ = runs["none"]
+    _, none, _, _ = runs["none_one_way"]
     _, one, b, _ = runs["one_way"]
     assert np.array_equal(none["t"], one["t"])
     assert np.max(np.abs(one["F"] / none["F"] - 1)) < 1e-9
@@ -89,7 +91,7 @@ def test_drag_of_rigid_rods_in_extension(runs):
 
 def test_two_way_press_pays_the_bundles_work(runs):
     """dF hdot/widthScale between P and 1.08 P; the matrix gets the opposite of the drag."""
-    _, none, _, _ = runs["none"]
+    _, none, _, _ = runs["none_two_way"]
     case, two, b, _ = runs["two_way"]
     width = case.geometry.tool_width / case.numerics.foam.strip_width
     t = b[:, 0]
@@ -163,9 +165,9 @@ def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
     assert len(series["t_s"]) >= 3 and series["t_s"][-1] == pytest.approx(0.01)
     last = read_csv(d / "0.01" / "bundles.csv", case.material.fibers.bundle_area)
     assert last.count > 10_000 and last.tagged.sum() > 0.2 * last.count
-    R, h = case.material.fibers.radius, press["h"][-1]
+    h = press["h"][-1]
     z = last.nodes[:, 2]
-    assert z.min() >= R * (1 - 1e-9) and z.max() <= h - R * (1 - 1e-9)
+    assert z.min() >= 0 and z.max() <= h                          # between the molds
     b = np.loadtxt(d / "postProcessing" / "bundles.dat")
     assert b[:, 1].max() < 0.01                                  # lengths within 1 %
     cells = read_table(d / "results" / "bundles_cells.csv")

@@ -98,11 +98,54 @@ void Foam::bundleCloud::setSegments()
 }
 
 
+void Foam::bundleCloud::update(const pointField& q, neighbourList& list) const
+{
+    // Where a point or the closing mesh moved by half the skin, the list
+    // may miss a cell now within the radius: search those points again
+    const scalar span = boundBox(mesh_.points(), true).span().z();
+    const bool all =
+        list.at.size() != q.size() || mag(span - list.span) > 0.5*skin_;
+    if (all)
+    {
+        list.cells.setSize(q.size());
+        list.at = q;
+        list.span = span;
+    }
+    autoPtr<indexedOctree<treeDataPoint>> tree;
+    const scalar reach2 = sqr(radius_ + skin_);
+    forAll(q, j)
+    {
+        if (all || magSqr(q[j] - list.at[j]) > sqr(0.5*skin_))
+        {
+            if (!tree.valid())
+            {
+                tree = cellTree();
+                if (!tree.valid())
+                {
+                    // no cells on this rank
+                    for (labelList& l : list.cells) l.clear();
+                    list.at = q;
+                    return;
+                }
+            }
+            list.cells[j] = tree().findSphere(q[j], reach2);
+            list.at[j] = q[j];
+            ++searches_;
+        }
+        else
+        {
+            ++reuses_;
+        }
+    }
+}
+
+
 Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
 (
     const volVectorField& U,
     const volScalarField& alpha,
-    const pointField& pts
+    const pointField& pts,
+    neighbourList& list
 ) const
 {
     const vectorField& C = mesh_.C().primitiveField();
@@ -110,8 +153,9 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
     const Vector<label>& D = mesh_.geometricD();
     const label n = pts.size();
 
-    const autoPtr<indexedOctree<treeDataPoint>> tree(cellTree());
     const pointField q(inPlane(pts));
+    update(q, list);
+    autoPtr<indexedOctree<treeDataPoint>> tree;
 
     scalarField r(n, radius_);
     List<scalar> S(nSums*n, Zero);
@@ -123,15 +167,25 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
         {
             scalar* s = &S[nSums*j];
             for (label k = 0; k < nSums; ++k) s[k] = 0;
-            if (!tree.valid()) continue;
+            if (C.empty()) continue;
 
             // Past three passes the phase fraction no longer gates (a point
             // out of the SMC's reach takes whatever flows nearest)
             const bool gate = pass < 3;
             const scalar twoSigma2 = 2*sqr(0.5*r[j]);
-            for (const label i : tree().findSphere(q[j], sqr(r[j])))
+            const scalar r2 = sqr(r[j]);
+            if (pass > 0 && !tree.valid())
+            {
+                tree = cellTree();
+            }
+            const labelList found
+            (
+                pass == 0 ? labelList() : tree().findSphere(q[j], r2)
+            );
+            for (const label i : pass == 0 ? list.cells[j] : found)
             {
                 const vector d(C[i] - q[j]);
+                if (pass == 0 && magSqr(d) > r2) continue;
                 const scalar w =
                     (gate ? max(alpha[i], scalar(0)) : scalar(1))
                    *V[i]*exp(-magSqr(d)/twoSigma2);
@@ -256,9 +310,9 @@ void Foam::bundleCloud::couple
 {
     const vectorField& C = mesh_.C().primitiveField();
     const scalarField& V = mesh_.V().field();
-    const autoPtr<indexedOctree<treeDataPoint>> tree(cellTree());
     const pointField q(inPlane(centres));
     const label n = q.size();
+    update(q, centreList_);
 
     // Gaussian weights alpha V exp(-d^2/(2 (r/2)^2)) of this rank's cells
     // around each centre, kept for the reaction, and their sums over all
@@ -267,23 +321,24 @@ void Foam::bundleCloud::couple
     List<scalarField> weights(n);
     scalarField W(n, Zero), Weta(n, Zero);
     const scalar twoSigma2 = 2*sqr(0.5*radius_);
-    if (tree.valid())
+    const scalar r2 = sqr(radius_);
+    forAll(q, j)
     {
-        forAll(q, j)
+        DynamicList<label> in(centreList_.cells[j].size());
+        DynamicList<scalar> win(centreList_.cells[j].size());
+        for (const label i : centreList_.cells[j])
         {
-            cells[j] = tree().findSphere(q[j], sqr(radius_));
-            weights[j].setSize(cells[j].size());
-            forAll(cells[j], c)
-            {
-                const label i = cells[j][c];
-                const scalar w =
-                    max(alpha[i], scalar(0))*V[i]
-                   *exp(-magSqr(C[i] - q[j])/twoSigma2);
-                weights[j][c] = w;
-                W[j] += w;
-                Weta[j] += w*mu[i];
-            }
+            const scalar d2 = magSqr(C[i] - q[j]);
+            if (d2 > r2) continue;
+            const scalar w =
+                max(alpha[i], scalar(0))*V[i]*exp(-d2/twoSigma2);
+            in.append(i);
+            win.append(w);
+            W[j] += w;
+            Weta[j] += w*mu[i];
         }
+        cells[j].transfer(in);
+        weights[j].transfer(win);
     }
     if (Pstream::parRun())
     {
@@ -373,7 +428,10 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     radius_(0),
     power_(0),
     twoWay_(true),
-    cpuTime_(0)
+    cpuTime_(0),
+    skin_(0),
+    searches_(0),
+    reuses_(0)
 {
     const word coupling(dict_.lookupOrDefault<word>("coupling", "twoWay"));
     if (coupling != "twoWay" && coupling != "oneWay")
@@ -422,6 +480,7 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
         "radius",
         max(rest_.size() ? max(rest_) : scalar(0), 1.5*cell)
     );
+    skin_ = dict_.lookupOrDefault<scalar>("skin", 0.2*radius_);
     drag_.setSize(segments_.size(), Zero);
     reactionF_.setSize(mesh.nCells(), Zero);
     reactionK_.setSize(mesh.nCells(), Zero);
@@ -458,9 +517,9 @@ void Foam::bundleCloud::move
     clockTime timer;
 
     // Midpoint rule in the flow of the step
-    const vectorField v0(sample(U, alpha, x_));
+    const vectorField v0(sample(U, alpha, x_, nodeList_));
     const pointField xh(x_ + 0.5*dt*v0);
-    const vectorField vh(sample(U, alpha, xh));
+    const vectorField vh(sample(U, alpha, xh, nodeList_));
     pointField x(x_ + dt*vh);
 
     // Between the molds (flat, the mesh's z range), a bundle radius away

@@ -47,8 +47,11 @@ Description
     move the bundles identically, so bundles cross processor boundaries
     freely and a decomposed run moves them as the serial one does.
 
-    The neighbour search is an indexedOctree of the cell centres, rebuilt
-    when the mesh moves: O((N + n) log N) per step for N cells and n nodes.
+    The neighbour search is an indexedOctree of the cell centres,
+    O((N + n) log N) for N cells and n points, kept as Verlet lists: every
+    point remembers the cells within radius + skin of where it was, and is
+    searched again only once it (or the closing mesh) has moved by more than
+    skin/2; in between its neighbours are those of the list within radius.
 
 SourceFiles
     bundleCloud.C
@@ -114,6 +117,24 @@ class bundleCloud
         //- Wall-clock seconds spent in move()
         scalar cpuTime_;
 
+        //- Verlet lists: candidate cells (within radius + skin) of a point
+        //  set, where the points were and the mesh's z span then
+        struct neighbourList
+        {
+            labelListList cells;
+            pointField at;
+            scalar span = -1;
+        };
+
+        //- Skin of the lists (m), of the nodes and of the segment centres
+        scalar skin_;
+        mutable neighbourList nodeList_;
+        mutable neighbourList centreList_;
+
+        //- Searches of the octree (points re-listed) and list uses so far
+        mutable label searches_;
+        mutable label reuses_;
+
 
     // Private Member Functions
 
@@ -129,8 +150,12 @@ class bundleCloud
         (
             const volVectorField& U,
             const volScalarField& alpha,
-            const pointField& pts
+            const pointField& pts,
+            neighbourList& list
         ) const;
+
+        //- Bring the Verlet list of the (in-plane) points q up to date
+        void update(const pointField& q, neighbourList& list) const;
 
         //- Restore the segment lengths; returns the largest relative error
         scalar project(pointField& x) const;
@@ -222,6 +247,12 @@ public:
         scalar cpuTime() const
         {
             return cpuTime_;
+        }
+
+        //- Fraction of the point neighbourhoods taken from the lists
+        scalar reuseFraction() const
+        {
+            return reuses_/max(scalar(searches_ + reuses_), scalar(1));
         }
 
         //- Write <time>/bundles.csv and VTK/bundles_<timeIndex>.vtk (master)

@@ -61,7 +61,8 @@ int main(int argc, char *argv[])
         Info<< "Time = " << runTime.timeName()
             << "  bundle length error " << bundles.lengthError()
             << "  drag " << bundles.totalDrag()
-            << "  bundle seconds " << bundles.cpuTime() << endl;
+            << "  bundle seconds " << bundles.cpuTime()
+            << "  lists reused " << bundles.reuseFraction() << endl;
         if (runTime.writeTime())
         {
             bundles.write();
