@@ -54,8 +54,12 @@ def main() -> None:
             seconds = float(re.findall(r"bundle seconds (\S+)", log)[-1])
             n = int(per_bundle[:keep].sum())
             rows.append((n, seconds / args.steps))
+            split = [float(v) for v in re.findall(r"split \(sample project couple\) "
+                                                   r"\((\S+) (\S+) (\S+)\)", log)[-1]]
             print(f"{n:8d} segments: {seconds / args.steps:8.4f} s/step, "
-                  f"{seconds / args.steps / n * 1e6:7.2f} us/segment/step", flush=True)
+                  f"{seconds / args.steps / n * 1e6:7.2f} us/segment/step; sampling "
+                  f"{split[0] / seconds:.0%}, lengths {split[1] / seconds:.0%}, drag and "
+                  f"reaction {split[2] / seconds:.0%}", flush=True)
     n0, s0 = rows[0]
     print("\nsegments  s/step   cost ratio  segment ratio  n log n ratio")
     for n, s in rows:

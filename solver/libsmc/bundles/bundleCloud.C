@@ -9,6 +9,7 @@
 #include "OFstream.H"
 #include "OSspecific.H"
 #include "clockTime.H"
+#include "ListListOps.H"
 #include <sstream>
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
@@ -98,7 +99,12 @@ void Foam::bundleCloud::setSegments()
 }
 
 
-void Foam::bundleCloud::update(const pointField& q, neighbourList& list) const
+void Foam::bundleCloud::update
+(
+    const pointField& q,
+    neighbourList& list,
+    const pointField& centres
+) const
 {
     // Where a point or the closing mesh moved by half the skin, the list
     // may miss a cell now within the radius: search those points again
@@ -111,16 +117,16 @@ void Foam::bundleCloud::update(const pointField& q, neighbourList& list) const
         list.at = q;
         list.span = span;
     }
-    autoPtr<indexedOctree<treeDataPoint>> tree;
+    autoPtr<indexedOctree<treeDataPoint>> search;
     const scalar reach2 = sqr(radius_ + skin_);
     forAll(q, j)
     {
         if (all || magSqr(q[j] - list.at[j]) > sqr(0.5*skin_))
         {
-            if (!tree.valid())
+            if (!search.valid())
             {
-                tree = cellTree();
-                if (!tree.valid())
+                search = tree(centres);
+                if (!search.valid())
                 {
                     // no cells on this rank
                     for (labelList& l : list.cells) l.clear();
@@ -128,7 +134,7 @@ void Foam::bundleCloud::update(const pointField& q, neighbourList& list) const
                     return;
                 }
             }
-            list.cells[j] = tree().findSphere(q[j], reach2);
+            list.cells[j] = search().findSphere(q[j], reach2);
             list.at[j] = q[j];
             ++searches_;
         }
@@ -140,12 +146,14 @@ void Foam::bundleCloud::update(const pointField& q, neighbourList& list) const
 }
 
 
-Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
+void Foam::bundleCloud::fit
 (
     const volVectorField& U,
     const volScalarField& alpha,
     const pointField& pts,
-    neighbourList& list
+    neighbourList& list,
+    vectorField& a,
+    tensorField& g
 ) const
 {
     const vectorField& C = mesh_.C().primitiveField();
@@ -154,8 +162,8 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
     const label n = pts.size();
 
     const pointField q(inPlane(pts));
-    update(q, list);
-    autoPtr<indexedOctree<treeDataPoint>> tree;
+    update(q, list, C);
+    autoPtr<indexedOctree<treeDataPoint>> cells;
 
     scalarField r(n, radius_);
     List<scalar> S(nSums*n, Zero);
@@ -174,13 +182,13 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
             const bool gate = pass < 3;
             const scalar twoSigma2 = 2*sqr(0.5*r[j]);
             const scalar r2 = sqr(r[j]);
-            if (pass > 0 && !tree.valid())
+            if (pass > 0 && !cells.valid())
             {
-                tree = cellTree();
+                cells = tree(C);
             }
             const labelList found
             (
-                pass == 0 ? labelList() : tree().findSphere(q[j], r2)
+                pass == 0 ? labelList() : cells().findSphere(q[j], r2)
             );
             for (const label i : pass == 0 ? list.cells[j] : found)
             {
@@ -224,8 +232,10 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
         todo.transfer(again);
     }
 
-    tmp<vectorField> tu(new vectorField(n, Zero));
-    vectorField& u = tu.ref();
+    a.setSize(n);
+    g.setSize(n);
+    a = Zero;
+    g = Zero;
     forAll(pts, j)
     {
         const scalar* s = &S[nSums*j];
@@ -251,32 +261,102 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
         }
         G += tensor::I*1e-12*s[0]*sqr(r[j]);
 
-        // Value of the fitted u = a + g.d at d = 0: Schur complement of the
-        // gradient block; the plain weighted mean when the neighbourhood
-        // cannot carry a gradient
+        // The fitted u = a + d.g (d = C_i - q): a from the Schur complement
+        // of the gradient block, then g = G^-1 (B - m a); the plain weighted
+        // mean when the neighbourhood cannot carry a gradient
         const tensor Ginv(inv(G));
         const scalar den = s[0] - (m & Ginv & m);
-        u[j] = den > 1e-6*s[0] ? (b0 - ((m & Ginv) & B))/den : b0/s[0];
+        if (den > 1e-6*s[0])
+        {
+            a[j] = (b0 - ((m & Ginv) & B))/den;
+            g[j] = Ginv & (B - (m*a[j]));
+        }
+        else
+        {
+            a[j] = b0/s[0];
+        }
+    }
+}
+
+
+Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
+(
+    const volVectorField& U,
+    const volScalarField& alpha,
+    const pointField& pts
+) const
+{
+    // Fits at the cell centres of all ranks: every rank then evaluates
+    // every point alike
+    const pointField centres(globalCentres());
+    vectorField a;
+    tensorField g;
+    fit(U, alpha, centres, cellList_, a, g);
+
+    const pointField q(inPlane(pts));
+    update(q, nodeList_, centres);
+    autoPtr<indexedOctree<treeDataPoint>> search;
+
+    tmp<vectorField> tu(new vectorField(q.size(), Zero));
+    vectorField& u = tu.ref();
+    forAll(q, j)
+    {
+        label best = -1;
+        scalar d2 = GREAT;
+        for (const label c : nodeList_.cells[j])
+        {
+            const scalar e = magSqr(centres[c] - q[j]);
+            if (e < d2)
+            {
+                d2 = e;
+                best = c;
+            }
+        }
+        if (best < 0 && centres.size())
+        {
+            // out of every cell's reach: the nearest centre
+            if (!search.valid()) search = tree(centres);
+            best = search().findNearest(q[j], GREAT).index();
+        }
+        if (best >= 0)
+        {
+            u[j] = a[best] + ((q[j] - centres[best]) & g[best]);
+        }
     }
     return tu;
 }
 
 
 Foam::autoPtr<Foam::indexedOctree<Foam::treeDataPoint>>
-Foam::bundleCloud::cellTree() const
+Foam::bundleCloud::tree(const pointField& points)
 {
-    const vectorField& C = mesh_.C().primitiveField();
-    autoPtr<indexedOctree<treeDataPoint>> tree;
-    if (C.size())
+    autoPtr<indexedOctree<treeDataPoint>> t;
+    if (points.size())
     {
-        treeBoundBox bb(C);
+        treeBoundBox bb(points);
         bb.inflate(1e-6);
-        tree.reset
+        t.reset
         (
-            new indexedOctree<treeDataPoint>(treeDataPoint(C), bb, 10, 10, 3)
+            new indexedOctree<treeDataPoint>
+            (
+                treeDataPoint(points), bb, 10, 10, 3
+            )
         );
     }
-    return tree;
+    return t;
+}
+
+
+Foam::tmp<Foam::pointField> Foam::bundleCloud::globalCentres() const
+{
+    List<pointField> all(Pstream::nProcs());
+    all[Pstream::myProcNo()] = mesh_.C().primitiveField();
+    Pstream::gatherList(all);
+    Pstream::scatterList(all);
+    return inPlane
+    (
+        ListListOps::combine<pointField>(all, accessOp<pointField>())
+    );
 }
 
 
@@ -312,33 +392,39 @@ void Foam::bundleCloud::couple
     const scalarField& V = mesh_.V().field();
     const pointField q(inPlane(centres));
     const label n = q.size();
-    update(q, centreList_);
+    update(q, centreList_, C);
 
     // Gaussian weights alpha V exp(-d^2/(2 (r/2)^2)) of this rank's cells
     // around each centre, kept for the reaction, and their sums over all
     // ranks
-    labelListList cells(n);
-    List<scalarField> weights(n);
+    // flat: the candidates of centre j are [offset[j], offset[j+1])
+    labelList offset(n + 1, 0);
+    forAll(q, j)
+    {
+        offset[j + 1] = offset[j] + centreList_.cells[j].size();
+    }
+    labelList cells(offset[n]);
+    scalarField weights(offset[n], Zero);
     scalarField W(n, Zero), Weta(n, Zero);
     const scalar twoSigma2 = 2*sqr(0.5*radius_);
     const scalar r2 = sqr(radius_);
     forAll(q, j)
     {
-        DynamicList<label> in(centreList_.cells[j].size());
-        DynamicList<scalar> win(centreList_.cells[j].size());
+        label k = offset[j];
         for (const label i : centreList_.cells[j])
         {
+            cells[k] = i;
             const scalar d2 = magSqr(C[i] - q[j]);
-            if (d2 > r2) continue;
-            const scalar w =
-                max(alpha[i], scalar(0))*V[i]*exp(-d2/twoSigma2);
-            in.append(i);
-            win.append(w);
-            W[j] += w;
-            Weta[j] += w*mu[i];
+            if (d2 <= r2)
+            {
+                const scalar w =
+                    max(alpha[i], scalar(0))*V[i]*exp(-d2/twoSigma2);
+                weights[k] = w;
+                W[j] += w;
+                Weta[j] += w*mu[i];
+            }
+            ++k;
         }
-        cells[j].transfer(in);
-        weights[j].transfer(win);
     }
     if (Pstream::parRun())
     {
@@ -366,10 +452,11 @@ void Foam::bundleCloud::couple
         forAll(q, j)
         {
             if (W[j] <= 0) continue;
-            forAll(cells[j], c)
+            for (label c = offset[j]; c < offset[j + 1]; ++c)
             {
-                const label i = cells[j][c];
-                const scalar f = weights[j][c]/(W[j]*V[i]);
+                if (weights[c] <= 0) continue;
+                const label i = cells[c];
+                const scalar f = weights[c]/(W[j]*V[i]);
                 reactionF_[i] -= f*drag_[j];
                 reactionK_[i] += f*k[j];
             }
@@ -380,28 +467,61 @@ void Foam::bundleCloud::couple
 
 Foam::scalar Foam::bundleCloud::project(pointField& x) const
 {
-    // Symmetric Gauss-Seidel over the links, each moving both ends by half
-    // the length defect along the link
+    // Per chain, Newton on the link multipliers: with node moves
+    // dx_i = 2 (lambda_{i-1} s_{i-1} - lambda_i s_i) (equal node weights,
+    // s_k = x_{k+1} - x_k) the linearised constraints |s_k|^2 = l_k^2 are
+    // tridiagonal, 8 |s_k|^2 lambda_k - 4 s_k.s_{k-1} lambda_{k-1}
+    // - 4 s_k.s_{k+1} lambda_{k+1} = l_k^2 - |s_k|^2 (Thomas algorithm).
+    // Quadratic convergence: 2-3 iterations where Gauss-Seidel over the
+    // links (SHAKE) needed ~100 sweeps for a ten-link chain.
     scalar err = 0;
-    for (label sweep = 0; sweep < 200; ++sweep)
+    DynamicList<vector> s;
+    DynamicList<scalar> lambda, cp, dp;
+    for (label b = 0; b < size(); ++b)
     {
-        err = 0;
-        for (label pass = 0; pass < 2; ++pass)
+        const label first = start_[b], K = start_[b + 1] - first - 1;
+        const label seg0 = first - b;
+        if (K < 1) continue;
+        s.setSize(K);
+        lambda.setSize(K);
+        cp.setSize(K);
+        dp.setSize(K);
+        scalar e = 0;
+        for (label iter = 0; iter < 30; ++iter)
         {
-            for (label k = 0; k < segments_.size(); ++k)
+            e = 0;
+            for (label k = 0; k < K; ++k)
             {
-                const label s = pass == 0 ? k : segments_.size() - 1 - k;
-                point& a = x[segments_[s].first()];
-                point& b = x[segments_[s].second()];
-                const vector d(b - a);
-                const scalar l = mag(d);
-                err = max(err, mag(l/rest_[s] - 1));
-                const vector c(0.5*(l - rest_[s])/max(l, VSMALL)*d);
-                a += c;
-                b -= c;
+                s[k] = x[first + k + 1] - x[first + k];
+                e = max(e, mag(mag(s[k])/rest_[seg0 + k] - 1));
+            }
+            if (e < 1e-10) break;
+
+            // forward sweep: sub-diagonal a_k = -4 s_k.s_{k-1}, diagonal
+            // 8 |s_k|^2, super-diagonal c_k = -4 s_k.s_{k+1}
+            for (label k = 0; k < K; ++k)
+            {
+                const scalar diag = 8*magSqr(s[k]);
+                const scalar rhs = sqr(rest_[seg0 + k]) - magSqr(s[k]);
+                const scalar sub = k > 0 ? -4*(s[k] & s[k - 1]) : 0;
+                const scalar sup = k < K - 1 ? -4*(s[k] & s[k + 1]) : 0;
+                const scalar den = diag - (k > 0 ? sub*cp[k - 1] : 0);
+                cp[k] = sup/den;
+                dp[k] = (rhs - (k > 0 ? sub*dp[k - 1] : 0))/den;
+            }
+            for (label k = K - 1; k >= 0; --k)
+            {
+                lambda[k] = dp[k] - (k < K - 1 ? cp[k]*lambda[k + 1] : 0);
+            }
+            for (label i = 0; i <= K; ++i)
+            {
+                vector dx(Zero);
+                if (i > 0) dx += 2*lambda[i - 1]*s[i - 1];
+                if (i < K) dx -= 2*lambda[i]*s[i];
+                x[first + i] += dx;
             }
         }
-        if (err < 1e-10) break;
+        err = max(err, e);
     }
     return err;
 }
@@ -431,7 +551,8 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     cpuTime_(0),
     skin_(0),
     searches_(0),
-    reuses_(0)
+    reuses_(0),
+    split_(Zero)
 {
     const word coupling(dict_.lookupOrDefault<word>("coupling", "twoWay"));
     if (coupling != "twoWay" && coupling != "oneWay")
@@ -517,9 +638,10 @@ void Foam::bundleCloud::move
     clockTime timer;
 
     // Midpoint rule in the flow of the step
-    const vectorField v0(sample(U, alpha, x_, nodeList_));
+    const vectorField v0(sample(U, alpha, x_));
     const pointField xh(x_ + 0.5*dt*v0);
-    const vectorField vh(sample(U, alpha, xh, nodeList_));
+    const vectorField vh(sample(U, alpha, xh));
+    split_[0] += timer.timeIncrement();
     pointField x(x_ + dt*vh);
 
     // Between the molds (flat, the mesh's z range), a bundle radius away
@@ -532,6 +654,7 @@ void Foam::bundleCloud::move
         p.z() = min(max(p.z(), zLo), zHi);
     }
     project(x);
+    split_[1] += timer.timeIncrement();
 
     // Drag of each segment: the matrix velocity at its centre (the mean of
     // its nodes' midpoint samples, exact in a linear flow like the fit
@@ -549,6 +672,7 @@ void Foam::bundleCloud::move
         resistance[s] = cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p));
     }
     couple(centres, alpha, mu, uRel, resistance);
+    split_[2] += timer.timeIncrement();
 
     x_.transfer(x);
     cpuTime_ += timer.elapsedTime();

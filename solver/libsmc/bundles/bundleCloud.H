@@ -19,9 +19,11 @@ Description
 
     Matrix velocity at a point: Gaussian-weighted moving least squares over
     the cells within the search radius r (weights alpha_i V_i
-    exp(-|d|^2/(2 (r/2)^2)), value and gradient fitted, the value taken), so
-    that a linear velocity field is reproduced exactly on any mesh, also
-    near walls where the neighbourhood is one-sided. The radius is the
+    exp(-|d|^2/(2 (r/2)^2)), value and gradient fitted) around every cell
+    centre, evaluated at the point from the nearest centre's fit,
+    a + (x - C).grad(U): a linear velocity field is reproduced exactly on
+    any mesh, also near walls where the neighbourhood is one-sided, and the
+    least squares are done once per cell instead of once per node. The radius is the
     largest of the segment length and 1.5 cell sizes (radius in
     bundleProperties overrides it); a point with no SMC cell in reach
     doubles its radius.
@@ -130,10 +132,15 @@ class bundleCloud
         scalar skin_;
         mutable neighbourList nodeList_;
         mutable neighbourList centreList_;
+        mutable neighbourList cellList_;
 
         //- Searches of the octree (points re-listed) and list uses so far
         mutable label searches_;
         mutable label reuses_;
+
+        //- Seconds in move(): sampling the matrix velocity, restoring the
+        //  lengths, drag and reaction
+        Vector<scalar> split_;
 
 
     // Private Member Functions
@@ -144,24 +151,49 @@ class bundleCloud
         //- Segment list and rest lengths from the nodes as read
         void setSegments();
 
-        //- Matrix velocity (and alpha-weighted) at the points, moving least
-        //  squares over the cells in reach, summed over all ranks
-        tmp<vectorField> sample
+        //- Moving least squares of the matrix velocity around the points
+        //  (alpha-weighted Gaussian weights over this rank's cells in reach,
+        //  summed over all ranks): value a and gradient g = grad(U) there
+        void fit
         (
             const volVectorField& U,
             const volScalarField& alpha,
             const pointField& pts,
-            neighbourList& list
+            neighbourList& list,
+            vectorField& a,
+            tensorField& g
         ) const;
 
-        //- Bring the Verlet list of the (in-plane) points q up to date
-        void update(const pointField& q, neighbourList& list) const;
+        //- Matrix velocity at the points: the fit of the nearest cell centre
+        //  (fits at the cell centres of all ranks, so every rank alike)
+        //  evaluated there, a + (x - C).g, exact in a linear flow
+        tmp<vectorField> sample
+        (
+            const volVectorField& U,
+            const volScalarField& alpha,
+            const pointField& pts
+        ) const;
+
+        //- The cell centres of all ranks, in the empty directions' mid-plane
+        tmp<pointField> globalCentres() const;
+
+        //- Bring the Verlet list of the (in-plane) points q among the
+        //  centres up to date
+        void update
+        (
+            const pointField& q,
+            neighbourList& list,
+            const pointField& centres
+        ) const;
 
         //- Restore the segment lengths; returns the largest relative error
         scalar project(pointField& x) const;
 
-        //- Octree of the cell centres (null without cells)
-        autoPtr<indexedOctree<treeDataPoint>> cellTree() const;
+        //- Octree of the points (null without points)
+        static autoPtr<indexedOctree<treeDataPoint>> tree
+        (
+            const pointField& points
+        );
 
         //- The points seen in the mesh's mid-plane along the directions the
         //  mesh does not resolve (empty)
@@ -247,6 +279,12 @@ public:
         scalar cpuTime() const
         {
             return cpuTime_;
+        }
+
+        //- Seconds so far sampling, restoring lengths, in drag and reaction
+        const Vector<scalar>& split() const
+        {
+            return split_;
         }
 
         //- Fraction of the point neighbourhoods taken from the lists

@@ -62,7 +62,8 @@ int main(int argc, char *argv[])
             << "  bundle length error " << bundles.lengthError()
             << "  drag " << bundles.totalDrag()
             << "  bundle seconds " << bundles.cpuTime()
-            << "  lists reused " << bundles.reuseFraction() << endl;
+            << "  lists reused " << bundles.reuseFraction()
+            << "  split (sample project couple) " << bundles.split() << endl;
         if (runTime.writeTime())
         {
             bundles.write();
