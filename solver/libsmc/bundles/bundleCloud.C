@@ -195,7 +195,9 @@ void Foam::bundleCloud::fit
                 const vector d(C[i] - q[j]);
                 if (pass == 0 && magSqr(d) > r2) continue;
                 const scalar w =
-                    (gate ? max(alpha[i], scalar(0)) : scalar(1))
+                    // a trace of SMC (VOF smearing, ~1e-30 far from the
+                    // front) counts as none: its weights would underflow
+                    (gate ? (alpha[i] > 1e-6 ? alpha[i] : scalar(0)) : scalar(1))
                    *V[i]*exp(-magSqr(d)/twoSigma2);
                 const vector& u = U[i];
                 s[0] += w;
@@ -241,10 +243,17 @@ void Foam::bundleCloud::fit
         const scalar* s = &S[nSums*j];
         if (s[0] <= 0) continue;
 
-        vector m(s[1], s[2], s[3]);
-        tensor G(s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9]);
-        const vector b0(s[10], s[11], s[12]);
+        // the sums relative to the weight: O(1) for any weight scale
+        const scalar s0 = s[0];
+        vector m(s[1]/s0, s[2]/s0, s[3]/s0);
+        tensor G
+        (
+            s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9]
+        );
+        G /= s0;
+        const vector b0(s[10]/s0, s[11]/s0, s[12]/s0);
         tensor B(s[13], s[14], s[15], s[16], s[17], s[18], s[19], s[20], s[21]);
+        B /= s0;
 
         // Directions the mesh does not resolve (empty) carry no gradient
         for (direction a = 0; a < 3; ++a)
@@ -254,26 +263,26 @@ void Foam::bundleCloud::fit
                 m[a] = 0;
                 for (direction c = 0; c < 3; ++c)
                 {
-                    G[3*a + c] = G[3*c + a] = (a == c ? s[0]*sqr(r[j]) : 0);
+                    G[3*a + c] = G[3*c + a] = (a == c ? sqr(r[j]) : 0);
                     B[3*a + c] = 0;
                 }
             }
         }
-        G += tensor::I*1e-12*s[0]*sqr(r[j]);
+        G += tensor::I*1e-12*sqr(r[j]);
 
         // The fitted u = a + d.g (d = C_i - q): a from the Schur complement
         // of the gradient block, then g = G^-1 (B - m a); the plain weighted
         // mean when the neighbourhood cannot carry a gradient
         const tensor Ginv(inv(G));
-        const scalar den = s[0] - (m & Ginv & m);
-        if (den > 1e-6*s[0])
+        const scalar den = 1 - (m & Ginv & m);
+        if (den > 1e-6)
         {
             a[j] = (b0 - ((m & Ginv) & B))/den;
             g[j] = Ginv & (B - (m*a[j]));
         }
         else
         {
-            a[j] = b0/s[0];
+            a[j] = b0;
         }
     }
 }
@@ -418,7 +427,8 @@ void Foam::bundleCloud::couple
             if (d2 <= r2)
             {
                 const scalar w =
-                    max(alpha[i], scalar(0))*V[i]*exp(-d2/twoSigma2);
+                    (alpha[i] > 1e-6 ? alpha[i] : scalar(0))*V[i]
+                   *exp(-d2/twoSigma2);
                 weights[k] = w;
                 W[j] += w;
                 Weta[j] += w*mu[i];
