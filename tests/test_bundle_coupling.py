@@ -175,3 +175,26 @@ def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
     inside = np.sum(cells["fiber_fraction"] * volumes)
     assert inside == pytest.approx(last.fiber_volume(), rel=0.01)  # a few cut at the sides
     assert "CPU seconds" in (d / "results" / "summary.txt").read_text()
+
+
+def test_two_ranks_move_the_coupled_bundles_as_one(runs, tmp_path):
+    """The two-way run decomposed on 2 ranks: the same press force and the same bundles as
+    the serial run (segment positions within 1 % of a segment length)."""
+    from foamsmc.bundles.results import read_csv
+
+    case, serial, _, ds = runs["two_way"]
+    d = tmp_path / "two_ranks"
+    build_case(load_case(CASE, [*SQUEEZE, "bundles.coupling=two_way",
+                                "numerics.foam.processors=2"]), d)
+    aligned_bundles(d / "constant" / "bundles.csv")
+    run_case(d, progress=False)
+    par = read_press_dat(d / "postProcessing" / "press.dat")
+    assert (d / "postProcessing" / "bundles.dat").is_file()
+    errF = np.abs(np.interp(serial["t"], par["t"], par["F"]) / serial["F"] - 1).max()
+    t = f"{serial['t'][-1]:g}"
+    a = read_csv(ds / t / "bundles.csv", 1.0).nodes
+    b = read_csv(d / t / "bundles.csv", 1.0).nodes
+    dx = np.abs(a - b).max()
+    print(f"\n2 ranks vs serial, two-way: force {errF:.1e}, nodes {dx:.1e} m apart")
+    assert errF < 3e-3        # the outer iterations stop within force_tolerance 1e-3
+    assert dx < 0.01 * SEGMENT

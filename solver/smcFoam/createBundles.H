@@ -7,7 +7,8 @@
 autoPtr<bundleCloud> bundles;
 autoPtr<OFstream> bundlesDat;
 
-if (isFile(runTime.constantPath()/"bundleProperties"))
+// (the case's constant/: a decomposed run's processor folders have none)
+if (isFile(runTime.globalPath()/runTime.constant()/"bundleProperties"))
 {
     bundles.reset(new bundleCloud(mesh));
 

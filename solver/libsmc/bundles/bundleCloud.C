@@ -599,7 +599,11 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     const Vector<label>& D = mesh.geometricD();
     forAll(mesh.cells(), celli)
     {
-        const boundBox bb(mesh.cells()[celli].points(mesh.faces(), mesh.points()));
+        // (not reduced over the ranks: boundBox's default would)
+        const boundBox bb
+        (
+            mesh.cells()[celli].points(mesh.faces(), mesh.points()), false
+        );
         for (direction a = 0; a < 3; ++a)
         {
             if (D[a] == 1) cell = max(cell, bb.span()[a]);

@@ -12,7 +12,7 @@ Description
     Motion: the overdamped, stiff-drag limit. Every node moves with the
     matrix velocity at its position (second-order Runge-Kutta in a flow
     frozen over the step), then each chain is projected back onto its
-    segment lengths (symmetric Gauss-Seidel over the links, SHAKE). A
+    segment lengths (Newton on the link multipliers, tridiagonal). A
     straight chain in a linear flow then rotates as
     pdot = (I - p p).L.p (Jeffery with xi = 1), which is what point drag at
     the segment centres gives whatever the two resistances (physics notes 5).
