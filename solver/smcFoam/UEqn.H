@@ -59,17 +59,26 @@
         UEqn -= bundles->reaction(U);
     }
 
-    // Under-relaxation of the cell diagonal only. fvMatrix::relax also adds,
-    // at every boundary face, the largest component of the face's implicit
-    // coefficient to the diagonal of all components (and the same times the
-    // current U to the source): at the molds' slip faces the wall-normal
-    // coefficient, ~eta/(delta/2), then pins the tangential velocity of the
-    // wall cells to its last value, even at factor 1. Across the thin gap
-    // that froze the plug modes, which carry the SMC's compaction: the
-    // interior never felt the front and compacted nowhere.
+    // Under-relaxation of U, smcFoam's own (PIMPLE entry relaxation, default
+    // gap; openfoam = fvMatrix::relax, cell = the whole cell diagonal).
+    // fvMatrix::relax adds, at every boundary face, the largest component of
+    // the face's implicit coefficient to the diagonal of all components (and
+    // the same times the current U to the source): at the molds' slip faces
+    // the wall-normal coefficient ~eta/(delta/2) then pins the tangential
+    // velocity of the wall cells to its last value, even at factor 1. Across
+    // the thin gap that froze the plug modes, which carry the flow front and
+    // the compaction. gap: the cell diagonal without the across-gap
+    // coefficients (which do not resist the plug modes), times 1/f - 1, with
+    // the fvSolution factor only where the SMC is stiff over a step:
+    // f = 1 - (1 - factor) s, s = (1 - alpha) + alpha beta/(1 + beta),
+    // beta = K dt/eta, K = rho1/psi1 (PIMPLE entry compactionRelaxation, yes).
     {
         const word name(U.select(pimple.finalInnerIter()));
-        if (pimple.dict().lookupOrDefault<word>("relaxation", "gap") == "openfoam")
+        const word relaxation
+        (
+            pimple.dict().lookupOrDefault<word>("relaxation", "gap")
+        );
+        if (relaxation == "openfoam")
         {
             UEqn.relax();
         }
@@ -78,7 +87,7 @@
             const scalar factor = mesh.equationRelaxationFactor(name);
             scalarField& D = UEqn.diag();
             scalarField Drelax(D);
-            if (pimple.dict().lookupOrDefault<word>("relaxation", "gap") == "gap")
+            if (relaxation == "gap")
             {
                 const labelUList& own = mesh.owner();
                 const labelUList& nei = mesh.neighbour();
@@ -95,19 +104,18 @@
                 }
                 Drelax = max(Drelax, 0.0);
             }
-            // per cell: full relaxation where the SMC is stiff (or air),
-            // none where it compacts freely over a step: beta = K dt/eta
+
             scalarField f(D.size(), factor);
-            if (pimple.dict().lookupOrDefault<bool>("compactionRelaxation", true))
+            if (pimple.dict().lookupOrDefault("compactionRelaxation", true))
             {
                 const scalar dt = runTime.deltaTValue();
                 forAll(f, celli)
                 {
-                    const scalar a = min(max(alpha1[celli], scalar(0)), scalar(1));
+                    const scalar a =
+                        min(max(alpha1[celli], scalar(0)), scalar(1));
                     const scalar K = rho1[celli]/max(psi1[celli], 1e-30);
                     const scalar beta = K*dt/mu[celli];
-                    const scalar stiff = (1 - a) + a*beta/(1 + beta);
-                    f[celli] = 1 - (1 - factor)*stiff;
+                    f[celli] = 1 - (1 - factor)*((1 - a) + a*beta/(1 + beta));
                 }
             }
             const scalarField extra((1/f - 1)*Drelax);
