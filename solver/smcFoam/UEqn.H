@@ -89,19 +89,7 @@
             scalarField Drelax(D);
             if (relaxation == "gap")
             {
-                const labelUList& own = mesh.owner();
-                const labelUList& nei = mesh.neighbour();
-                const scalarField& upper = UEqn.upper();
-                const scalarField& lower =
-                    UEqn.hasLower() ? UEqn.lower() : UEqn.upper();
-                const vectorField& Sf = mesh.Sf().primitiveField();
-                const scalarField& magSf = mesh.magSf().primitiveField();
-                forAll(own, facei)
-                {
-                    const scalar w = sqr(Sf[facei].z()/magSf[facei]);
-                    Drelax[own[facei]] -= w*mag(upper[facei]);
-                    Drelax[nei[facei]] -= w*mag(lower[facei]);
-                }
+                Drelax -= gapCoupling(UEqn);
                 Drelax = max(Drelax, 0.0);
             }
 

@@ -38,9 +38,6 @@
         }
         else if (coupling == "gap")
         {
-            // H1 over the faces normal to the gap only (lduMatrix::H1 with
-            // a face weight): the owner's row holds upper, the neighbour's
-            // lower
             tH1 = volScalarField::New
             (
                 "H1gap",
@@ -49,21 +46,7 @@
                 extrapolatedCalculatedFvPatchScalarField::typeName
             );
             scalarField& H1 = tH1.ref().primitiveFieldRef();
-
-            const labelUList& own = mesh.owner();
-            const labelUList& nei = mesh.neighbour();
-            const scalarField& upper = UEqn.upper();
-            const scalarField& lower =
-                UEqn.hasLower() ? UEqn.lower() : UEqn.upper();
-            const vectorField& Sf = mesh.Sf().primitiveField();
-            const scalarField& magSf = mesh.magSf().primitiveField();
-
-            forAll(own, facei)
-            {
-                const scalar w = sqr(Sf[facei].z()/magSf[facei]);
-                H1[own[facei]] -= w*upper[facei];
-                H1[nei[facei]] -= w*lower[facei];
-            }
+            H1 = gapCoupling(UEqn);
             H1 /= mesh.V().field();
             tH1.ref().correctBoundaryConditions();
         }

@@ -45,6 +45,7 @@ Description
 #include "compactionEOS.H"
 #include "pressPimpleControl.H"
 #include "moldForce.H"
+#include "gapCoupling.H"
 #include "mixedFvPatchFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
