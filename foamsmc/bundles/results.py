@@ -63,16 +63,16 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
     lines = []
     if not times:
         return ["  bundles                   none (no constant/bundles.csv)"]
-    rows = []
+    rows, first, last = [], None, None
     for t, path in times:
-        b = read_csv(path, area)
-        A = b.orientation_tensor()
-        lengths = np.linalg.norm(b.segments(), axis=1)
-        rows.append([t, A[0, 0], A[1, 1], A[2, 2], A[0, 1], A[0, 2], A[1, 2], lengths.sum()])
+        last = read_csv(path, area)
+        if first is None:
+            first = last
+        A = last.orientation_tensor()
+        rows.append([t, A[0, 0], A[1, 1], A[2, 2], A[0, 1], A[0, 2], A[1, 2],
+                     last.lengths().sum()])
     write_csv(out / "bundles_timeseries.csv",
               ["t_s", "Axx", "Ayy", "Azz", "Axy", "Axz", "Ayz", "total_length_m"], rows)
-    t, path = times[-1]
-    last = read_csv(path, area)
     h = float(np.interp(t, press["t"], press["h"]))
     mesh = Mesh.from_case(case)
     scale = h / case.geometry.stack_height
@@ -88,7 +88,7 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
     write_vtu(last, out / f"bundles_{t:g}.vtu")
     plots.save(plots.bundles_top_view(last, f"{case.name} (smcFoam) at t = {t:g} s: "
                                              f"{last.count} bundles"), out / "bundles_top.png")
-    A0 = read_csv(times[0][1], area).orientation_tensor() if len(times) > 1 else None
+    A0 = first.orientation_tensor() if len(times) > 1 else None
     Af = last.orientation_tensor()
     lines.append(f"  bundles                   {last.count} at t = {t:g} s, A_xx "
                  + (f"{A0[0, 0]:.4f} -> " if A0 is not None else "") + f"{Af[0, 0]:.4f}, "

@@ -6,10 +6,11 @@ if (bundles.valid())
 
     const vector drag(bundles->totalDrag());
     const vector reaction(bundles->totalReaction());
+    const scalar lengthError = bundles->lengthError();
     const scalar bundleSeconds = bundles->cpuTime();
     const scalar matrixSeconds = runTime.elapsedCpuTime() - bundleSeconds;
 
-    Info<< "Bundles: length error " << bundles->lengthError()
+    Info<< "Bundles: length error " << lengthError
         << ", drag " << drag << " N, power " << bundles->power()
         << " W, seconds matrix " << matrixSeconds << " bundles "
         << bundleSeconds << endl;
@@ -17,7 +18,7 @@ if (bundles.valid())
     if (bundlesDat.valid())
     {
         bundlesDat()
-            << runTime.value() << ' ' << bundles->lengthError() << ' '
+            << runTime.value() << ' ' << lengthError << ' '
             << drag.x() << ' ' << drag.y() << ' ' << drag.z() << ' '
             << bundles->power() << ' ' << reaction.x() << ' '
             << reaction.y() << ' ' << reaction.z() << ' '

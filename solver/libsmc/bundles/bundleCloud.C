@@ -8,7 +8,7 @@
 #include "IFstream.H"
 #include "OFstream.H"
 #include "OSspecific.H"
-#include "clockTime.H"
+#include "cpuTime.H"
 #include "ListListOps.H"
 #include <sstream>
 
@@ -288,19 +288,28 @@ void Foam::bundleCloud::fit
 }
 
 
-Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
+Foam::bundleCloud::cellFits Foam::bundleCloud::fitCells
 (
     const volVectorField& U,
-    const volScalarField& alpha,
+    const volScalarField& alpha
+) const
+{
+    cellFits fits;
+    fits.C = globalCentres();
+    fit(U, alpha, fits.C, cellList_, fits.a, fits.g);
+    return fits;
+}
+
+
+Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
+(
+    const cellFits& fits,
     const pointField& pts
 ) const
 {
-    // Fits at the cell centres of all ranks: every rank then evaluates
-    // every point alike
-    const pointField centres(globalCentres());
-    vectorField a;
-    tensorField g;
-    fit(U, alpha, centres, cellList_, a, g);
+    const pointField& centres = fits.C;
+    const vectorField& a = fits.a;
+    const tensorField& g = fits.g;
 
     const pointField q(inPlane(pts));
     update(q, nodeList_, centres);
@@ -649,13 +658,15 @@ void Foam::bundleCloud::move
     const scalar dt
 )
 {
-    clockTime timer;
+    // CPU seconds, as smcFoam's elapsedCpuTime they are compared with
+    const cpuTimePosix timer;
 
-    // Midpoint rule in the flow of the step
-    const vectorField v0(sample(U, alpha, x_));
+    // Midpoint rule in the flow of the step (one set of fits for both)
+    const cellFits fits(fitCells(U, alpha));
+    const vectorField v0(sample(fits, x_));
     const pointField xh(x_ + 0.5*dt*v0);
-    const vectorField vh(sample(U, alpha, xh));
-    split_[0] += timer.timeIncrement();
+    const vectorField vh(sample(fits, xh));
+    split_[0] += timer.cpuTimeIncrement();
     pointField x(x_ + dt*vh);
 
     // Between the molds (flat, the mesh's z range), a bundle radius away
@@ -668,7 +679,7 @@ void Foam::bundleCloud::move
         p.z() = min(max(p.z(), zLo), zHi);
     }
     project(x);
-    split_[1] += timer.timeIncrement();
+    split_[1] += timer.cpuTimeIncrement();
 
     // Drag of each segment: the matrix velocity at its centre (the mean of
     // its nodes' midpoint samples, exact in a linear flow like the fit
@@ -686,10 +697,10 @@ void Foam::bundleCloud::move
         resistance[s] = cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p));
     }
     couple(centres, alpha, mu, uRel, resistance);
-    split_[2] += timer.timeIncrement();
+    split_[2] += timer.cpuTimeIncrement();
 
     x_.transfer(x);
-    cpuTime_ += timer.elapsedTime();
+    cpuTime_ += timer.elapsedCpuTime();
 }
 
 

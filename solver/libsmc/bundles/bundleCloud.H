@@ -116,7 +116,7 @@ class bundleCloud
         vectorField reactionF_;
         scalarField reactionK_;
 
-        //- Wall-clock seconds spent in move()
+        //- CPU seconds spent in move()
         scalar cpuTime_;
 
         //- Verlet lists: candidate cells (within radius + skin) of a point
@@ -164,13 +164,27 @@ class bundleCloud
             tensorField& g
         ) const;
 
+        //- The fits of the matrix velocity at the cell centres of all ranks
+        //  (so every rank evaluates every point alike): centres C, value a
+        //  and gradient g
+        struct cellFits
+        {
+            pointField C;
+            vectorField a;
+            tensorField g;
+        };
+
+        cellFits fitCells
+        (
+            const volVectorField& U,
+            const volScalarField& alpha
+        ) const;
+
         //- Matrix velocity at the points: the fit of the nearest cell centre
-        //  (fits at the cell centres of all ranks, so every rank alike)
         //  evaluated there, a + (x - C).g, exact in a linear flow
         tmp<vectorField> sample
         (
-            const volVectorField& U,
-            const volScalarField& alpha,
+            const cellFits& fits,
             const pointField& pts
         ) const;
 

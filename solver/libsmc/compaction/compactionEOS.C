@@ -89,6 +89,18 @@ Foam::compactionEOS::compactionEOS(const objectRegistry& obr)
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
+Foam::label Foam::compactionEOS::segment(const scalar p) const
+{
+    // the table segment [i-1, i] holding p > 0: the last one beyond it
+    label i = 1;
+    while (i < p_.size() - 1 && p > p_[i])
+    {
+        ++i;
+    }
+    return i;
+}
+
+
 Foam::scalar Foam::compactionEOS::strain(const scalar p) const
 {
     if (incompressible_)
@@ -100,12 +112,7 @@ Foam::scalar Foam::compactionEOS::strain(const scalar p) const
         return tensionModulus_ > 0 ? -p/tensionModulus_ : 0;
     }
 
-    // the segment of p: the last one beyond the table
-    label i = 1;
-    while (i < p_.size() - 1 && p > p_[i])
-    {
-        ++i;
-    }
+    const label i = segment(p);
     return E_[i-1] + (E_[i] - E_[i-1])*(p - p_[i-1])/(p_[i] - p_[i-1]);
 }
 
@@ -121,11 +128,7 @@ Foam::scalar Foam::compactionEOS::dStrainDp(const scalar p) const
         return tensionModulus_ > 0 ? -1/tensionModulus_ : 0;
     }
 
-    label i = 1;
-    while (i < p_.size() - 1 && p > p_[i])
-    {
-        ++i;
-    }
+    const label i = segment(p);
     return (E_[i] - E_[i-1])/(p_[i] - p_[i-1]);
 }
 

@@ -53,6 +53,13 @@ class compactionEOS
         scalar rho0_;
         scalar tensionModulus_;
         bool incompressible_;
+
+
+    // Private Member Functions
+
+        //- The table segment [i-1, i] of a pressure p > 0 (the last one
+        //  beyond the table)
+        label segment(const scalar p) const;
         scalarList p_;
         scalarList E_;
 
