@@ -2,7 +2,9 @@
 
 The tests' tiny strip (40 x 6 cells, 150 mm x 50 mm x 4.5 mm stack), frozen planar elongation
 u = (eps x, 0, -eps z), the card's full bundle population of that stack cut down to n segments
-(1e3 .. 1e5, and all of it), a few steps of smcBundleFlow; prints seconds per step and per segment, and the ratio to the smallest run.
+(1e3 .. 1e5, and all of it), a few steps of smcBundleFlow with bundle-bundle contact (or
+without: --no-contact); prints seconds per step and per segment, the split between sampling the
+matrix, lengths, contact and drag, and the ratio to the smallest run.
 O(n log n) neighbour search shows as a per-segment cost that grows at most logarithmically.
 
     python benchmarks/bundle_scaling.py [--steps 5]
@@ -31,6 +33,8 @@ from test_bundle_flow import CASE  # noqa: E402
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=5)
+    ap.add_argument("--no-contact", dest="contact", action="store_false",
+                    help="the kinematics alone, without bundle-bundle contact")
     args = ap.parse_args()
     case = load_case(CASE)
     f, g = case.material.fibers, case.geometry
@@ -49,17 +53,19 @@ def main() -> None:
             dt = 1e-3
             d = flow_case(Path(tmp) / f"n{target}", lambda c: np.column_stack(
                 [c[:, 0], 0 * c[:, 0], -c[:, 2]]), nodes, start, dt=dt, end=args.steps * dt,
-                write=args.steps * dt)
+                write=args.steps * dt, contact=args.contact)
             log = (d / "log.smcBundleFlow").read_text()
             seconds = float(re.findall(r"bundle seconds (\S+)", log)[-1])
             n = int(per_bundle[:keep].sum())
             rows.append((n, seconds / args.steps))
-            split = [float(v) for v in re.findall(r"split \(sample project couple\) "
-                                                   r"\((\S+) (\S+) (\S+)\)", log)[-1]]
+            split = [float(v) for v in re.findall(r"split \(sample project contact couple\) "
+                                                   r"\((\S+) (\S+) (\S+) (\S+)\)", log)[-1]]
+            contacts = re.findall(r"  contacts (\S+)", log)[-1]
             print(f"{n:8d} segments: {seconds / args.steps:8.4f} s/step, "
                   f"{seconds / args.steps / n * 1e6:7.2f} us/segment/step; sampling "
-                  f"{split[0] / seconds:.0%}, lengths {split[1] / seconds:.0%}, drag and "
-                  f"reaction {split[2] / seconds:.0%}", flush=True)
+                  f"{split[0] / seconds:.0%}, lengths {split[1] / seconds:.0%}, contact "
+                  f"{split[2] / seconds:.0%} ({contacts} pairs touching), drag and reaction "
+                  f"{split[3] / seconds:.0%}", flush=True)
     n0, s0 = rows[0]
     print("\nsegments  s/step   cost ratio  segment ratio  n log n ratio")
     for n, s in rows:

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
 SQUEEZE = ["material.viscosity.n=1", "material.viscosity.alpha1=0",
            "material.friction.lambda=0 Pa s/m", "material.fibers.volume_fraction=1e-4",
-           "bundles.seed=1",
+           "bundles.seed=1", "bundles.contact=false",   # rigid rods, each on its own
            "numerics.foam.compaction=false"]      # the rods' stretching rate is -hdot/h
 BUNDLES, SEGMENTS, SEGMENT = 200, 10, 2.5e-3
 

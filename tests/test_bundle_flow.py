@@ -29,11 +29,12 @@ def foam(command: list[str], **kwargs) -> subprocess.CompletedProcess:
 
 
 def flow_case(d: Path, velocity, nodes: np.ndarray, start: np.ndarray, dt: float, end: float,
-              write: float, ranks: int = 1) -> Path:
+              write: float, ranks: int = 1, contact: bool = False) -> Path:
     """The tiny strip's mesh with bundles (nodes (N, 3), bundle b = nodes[start[b]:start[b+1]])
-    in the frozen velocity field velocity(centres) -> (n, 3)."""
+    in the frozen velocity field velocity(centres) -> (n, 3); bundle-bundle contact only when
+    ``contact`` (the kinematics alone otherwise)."""
     case = load_case(CASE, ["material.fibers.volume_fraction=1e-4", "bundles.seed=1",
-                            f"numerics.foam.processors={ranks}"])
+                            f"numerics.foam.processors={ranks}", f"bundles.contact={contact}"])
     build_case(case, d)
     prepare_case(d)
     centres, _ = Mesh.from_case(case).cells()

@@ -18,7 +18,8 @@ from foamsmc.bundles.generation import Bundles, write_vtu
 
 #: What smcFoam writes per step (postProcessing/bundles.dat), in order.
 DAT_COLUMNS = ("t", "lengthError", "dragX", "dragY", "dragZ", "power", "reactionX",
-               "reactionY", "reactionZ", "matrixSeconds", "bundleSeconds")
+               "reactionY", "reactionZ", "matrixSeconds", "bundleSeconds", "contacts",
+               "toleratedContacts", "overlap", "contactForce", "lubricationForce")
 
 
 def read_csv(path: str | Path, area: float) -> Bundles:
@@ -47,7 +48,7 @@ def written(case_dir: str | Path) -> list[tuple[float, Path]]:
 def read_dat(path: str | Path) -> dict[str, np.ndarray]:
     """postProcessing/bundles.dat as columns (SI)."""
     rows = np.loadtxt(path, comments="#", ndmin=2)
-    return {k: rows[:, i] for i, k in enumerate(DAT_COLUMNS)}
+    return {k: rows[:, i] for i, k in enumerate(DAT_COLUMNS) if i < rows.shape[1]}
 
 
 def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) -> list[str]:

@@ -207,6 +207,10 @@ class Bundles(Strict):
     drag_aspect_ratio: Literal["bundle", "segment"] = "bundle"
     # two_way: the drag's reaction acts on the matrix; one_way: the bundles only follow it
     coupling: Literal["two_way", "one_way"] = "two_way"
+    # bundle-bundle contact: no interpenetration (rigid normal penalty) and lubrication of
+    # the matrix film between close bundles (physics notes 5, libsmc bundleContact)
+    contact: bool = True
+    lubrication: bool = True
 
     @pydantic.model_validator(mode="after")
     def _tags(self):

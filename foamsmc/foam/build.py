@@ -303,7 +303,9 @@ def _bundle_properties(case: Case, population) -> str:
         "bundleCount": str(population.count), "dragAspectRatio": num(r),
         "dragAspect": case.bundles.drag_aspect_ratio, "dragParallel": num(c_par),
         "dragNormal": num(c_perp), "bundleRadius": num(case.material.fibers.radius),
-        "coupling": {"two_way": "twoWay", "one_way": "oneWay"}[case.bundles.coupling]})
+        "coupling": {"two_way": "twoWay", "one_way": "oneWay"}[case.bundles.coupling],
+        "contact": "yes" if case.bundles.contact else "no",
+        "lubrication": "yes" if case.bundles.lubrication else "no"})
 
 
 def _check_names(case: Case) -> None:

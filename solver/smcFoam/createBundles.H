@@ -2,7 +2,10 @@
 // (constant/bundleProperties and constant/bundles.csv, foamsmc build-case);
 // without them smcFoam is the macroscale model alone.
 // postProcessing/bundles.dat: per step the bundles' length error, total drag
-// and its power, and the wall-clock split between the matrix and the bundles
+// and its power, the CPU split between the matrix and the bundles, and the
+// bundles' contact (pairs touching, initial overlaps still tolerated, the
+// largest overlap beyond them relative to 2R, sums of
+// the normal and the lubrication forces' magnitudes)
 
 autoPtr<bundleCloud> bundles;
 autoPtr<OFstream> bundlesDat;
@@ -20,6 +23,7 @@ if (isFile(runTime.globalPath()/runTime.constant()/"bundleProperties"))
         bundlesDat()
             << "# t(s) lengthError dragX(N) dragY(N) dragZ(N) power(W)"
             << " reactionX(N) reactionY(N) reactionZ(N)"
-            << " matrixSeconds bundleSeconds" << nl;
+            << " matrixSeconds bundleSeconds contacts toleratedContacts overlap"
+            << " contactForce(N) lubricationForce(N)" << nl;
     }
 }

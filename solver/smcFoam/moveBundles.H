@@ -13,7 +13,14 @@ if (bundles.valid())
     Info<< "Bundles: length error " << lengthError
         << ", drag " << drag << " N, power " << bundles->power()
         << " W, seconds matrix " << matrixSeconds << " bundles "
-        << bundleSeconds << endl;
+        << bundleSeconds;
+    if (bundles->contacts())
+    {
+        Info<< ", contacts " << bundles->contacts() << " ("
+            << bundles->toleratedContacts() << " initial overlaps tolerated, overlap beyond them "
+            << bundles->maxOverlap() << ")";
+    }
+    Info<< endl;
 
     if (bundlesDat.valid())
     {
@@ -22,7 +29,11 @@ if (bundles.valid())
             << drag.x() << ' ' << drag.y() << ' ' << drag.z() << ' '
             << bundles->power() << ' ' << reaction.x() << ' '
             << reaction.y() << ' ' << reaction.z() << ' '
-            << matrixSeconds << ' ' << bundleSeconds << endl;
+            << matrixSeconds << ' ' << bundleSeconds << ' '
+            << bundles->contacts() << ' ' << bundles->toleratedContacts() << ' '
+            << bundles->maxOverlap() << ' '
+            << bundles->contactForce() << ' ' << bundles->lubricationForce()
+            << endl;
     }
 
     if (runTime.writeTime())

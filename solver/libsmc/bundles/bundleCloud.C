@@ -397,13 +397,11 @@ Foam::bundleCloud::inPlane(const pointField& pts) const
 }
 
 
-void Foam::bundleCloud::couple
+void Foam::bundleCloud::weigh
 (
     const pointField& centres,
     const volScalarField& alpha,
-    const volScalarField& mu,
-    const vectorField& uRel,
-    const List<symmTensor>& resistance
+    const volScalarField& mu
 )
 {
     const vectorField& C = mesh_.C().primitiveField();
@@ -415,31 +413,34 @@ void Foam::bundleCloud::couple
     // Gaussian weights alpha V exp(-d^2/(2 (r/2)^2)) of this rank's cells
     // around each centre, kept for the reaction, and their sums over all
     // ranks
-    // flat: the candidates of centre j are [offset[j], offset[j+1])
-    labelList offset(n + 1, 0);
+    offset_.setSize(n + 1);
+    offset_[0] = 0;
     forAll(q, j)
     {
-        offset[j + 1] = offset[j] + centreList_.cells[j].size();
+        offset_[j + 1] = offset_[j] + centreList_.cells[j].size();
     }
-    labelList cells(offset[n]);
-    scalarField weights(offset[n], Zero);
-    scalarField W(n, Zero), Weta(n, Zero);
+    cells_.setSize(offset_[n]);
+    weights_.setSize(offset_[n]);
+    weights_ = 0;
+    W_.setSize(n);
+    W_ = 0;
+    scalarField Weta(n, Zero);
     const scalar twoSigma2 = 2*sqr(0.5*radius_);
     const scalar r2 = sqr(radius_);
     forAll(q, j)
     {
-        label k = offset[j];
+        label k = offset_[j];
         for (const label i : centreList_.cells[j])
         {
-            cells[k] = i;
+            cells_[k] = i;
             const scalar d2 = magSqr(C[i] - q[j]);
             if (d2 <= r2)
             {
                 const scalar w =
                     (alpha[i] > 1e-6 ? alpha[i] : scalar(0))*V[i]
                    *exp(-d2/twoSigma2);
-                weights[k] = w;
-                W[j] += w;
+                weights_[k] = w;
+                W_[j] += w;
                 Weta[j] += w*mu[i];
             }
             ++k;
@@ -447,40 +448,121 @@ void Foam::bundleCloud::couple
     }
     if (Pstream::parRun())
     {
-        Pstream::listCombineGather(W, plusEqOp<scalar>());
-        Pstream::listCombineScatter(W);
+        Pstream::listCombineGather(W_, plusEqOp<scalar>());
+        Pstream::listCombineScatter(W_);
         Pstream::listCombineGather(Weta, plusEqOp<scalar>());
         Pstream::listCombineScatter(Weta);
     }
 
-    // Drag and its power; a segment with no SMC in reach feels none
-    power_ = 0;
-    scalarField k(n, Zero);
-    forAll(q, j)
+    // a segment with no SMC in reach feels none
+    eta_.setSize(n);
+    forAll(eta_, j)
     {
-        const scalar eta = W[j] > 0 ? Weta[j]/W[j] : 0;
-        drag_[j] = eta*rest_[j]*(resistance[j] & uRel[j]);
+        eta_[j] = W_[j] > 0 ? Weta[j]/W_[j] : 0;
+    }
+}
+
+
+void Foam::bundleCloud::react
+(
+    const vectorField& uRel,
+    const List<symmTensor>& resistance
+)
+{
+    const scalarField& V = mesh_.V().field();
+
+    // Drag and its power
+    power_ = 0;
+    scalarField k(uRel.size(), Zero);
+    forAll(uRel, j)
+    {
+        drag_[j] = eta_[j]*rest_[j]*(resistance[j] & uRel[j]);
         power_ += drag_[j] & uRel[j];
-        k[j] = eta*rest_[j]*cPar_;
+        k[j] = eta_[j]*rest_[j]*cPar_;
     }
 
     reactionF_ = Zero;
     reactionK_ = 0;
     if (twoWay_)
     {
-        forAll(q, j)
+        forAll(uRel, j)
         {
-            if (W[j] <= 0) continue;
-            for (label c = offset[j]; c < offset[j + 1]; ++c)
+            if (W_[j] <= 0) continue;
+            for (label c = offset_[j]; c < offset_[j + 1]; ++c)
             {
-                if (weights[c] <= 0) continue;
-                const label i = cells[c];
-                const scalar f = weights[c]/(W[j]*V[i]);
+                if (weights_[c] <= 0) continue;
+                const label i = cells_[c];
+                const scalar f = weights_[c]/(W_[j]*V[i]);
                 reactionF_[i] -= f*drag_[j];
                 reactionK_[i] += f*k[j];
             }
         }
     }
+}
+
+
+void Foam::bundleCloud::keepBetweenMolds(pointField& x) const
+{
+    // Between the molds (flat, the mesh's z range), a bundle radius away
+    const boundBox bb(mesh_.points(), true);
+    const scalar R = dict_.lookupOrDefault<scalar>("bundleRadius", 0);
+    const scalar zLo = min(bb.min().z() + R, bb.centre().z());
+    const scalar zHi = max(bb.max().z() - R, bb.centre().z());
+    for (point& p : x)
+    {
+        p.z() = min(max(p.z(), zLo), zHi);
+    }
+}
+
+
+Foam::List<Foam::symmTensor> Foam::bundleCloud::nodeMobility
+(
+    const pointField& x
+) const
+{
+    // Half of each segment's drag resistance at each of its nodes
+    List<symmTensor> Z(x.size(), Zero);
+    scalar largest = 0;
+    forAll(segments_, j)
+    {
+        const label a = segments_[j].first(), b = segments_[j].second();
+        const vector p(normalised(x[b] - x[a]));
+        const symmTensor z
+        (
+            0.5*eta_[j]*rest_[j]*(cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p)))
+        );
+        Z[a] += z;
+        Z[b] += z;
+        largest = max(largest, 0.5*eta_[j]*rest_[j]*cPerp_);
+    }
+    // a node out of the SMC's reach (no drag) moves freely: the others'
+    // contacts push it as far as they need
+    const scalar floor = 1e-12*max(largest, VSMALL);
+    List<symmTensor> M(x.size());
+    forAll(Z, i)
+    {
+        M[i] = inv(Z[i] + floor*symmTensor::I);
+    }
+    return M;
+}
+
+
+void Foam::bundleCloud::touch(pointField& x, const scalar dt)
+{
+    bundleContact& contact = contact_();
+    contact.clearStatistics();
+    contact.detect(x, segments_);
+    const List<symmTensor> m(nodeMobility(x));
+    contact.lubricate(x_, x, segments_, eta_, m, dt);
+    contact.setTargets(x, segments_, m, dt);
+    for (label sweep = 0; sweep < contact.sweeps(); ++sweep)
+    {
+        const scalar worst = contact.separate(x, segments_, m, dt);
+        keepBetweenMolds(x);
+        project(x);
+        if (worst < 1e-6) break;
+    }
+    contact.finish(x, segments_);
 }
 
 
@@ -571,7 +653,7 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     skin_(0),
     searches_(0),
     reuses_(0),
-    split_(Zero)
+    split_(scalar(0))
 {
     const word coupling(dict_.lookupOrDefault<word>("coupling", "twoWay"));
     if (coupling != "twoWay" && coupling != "oneWay")
@@ -626,12 +708,30 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     );
     skin_ = dict_.lookupOrDefault<scalar>("skin", 0.2*radius_);
     drag_.setSize(segments_.size(), Zero);
+    eta_.setSize(segments_.size(), Zero);
     reactionF_.setSize(mesh.nCells(), Zero);
     reactionK_.setSize(mesh.nCells(), Zero);
 
     Info<< "Bundles: " << size() << " bundles, " << segments_.size()
         << " segments from " << name << ", search radius " << radius_
-        << " m, " << coupling << " coupling" << nl << endl;
+        << " m, " << coupling << " coupling";
+
+    if (dict_.lookupOrDefault<bool>("contact", false))
+    {
+        contact_.reset
+        (
+            new bundleContact(dict_, dict_.get<scalar>("bundleRadius"))
+        );
+        Info<< ", contact";
+
+        // A generated stack interpenetrates where it was drawn at random:
+        // those overlaps are tolerated, never deepened (bundleContact)
+        contact_->detect(x_, segments_);
+        contact_->tolerate(x_, segments_);
+        Info<< " (" << contact_->tolerated()
+            << " overlapping segment pairs tolerated)";
+    }
+    Info<< nl << endl;
 }
 
 
@@ -668,36 +768,41 @@ void Foam::bundleCloud::move
     const vectorField vh(sample(fits, xh));
     split_[0] += timer.cpuTimeIncrement();
     pointField x(x_ + dt*vh);
-
-    // Between the molds (flat, the mesh's z range), a bundle radius away
-    const boundBox bb(mesh_.points(), true);
-    const scalar R = dict_.lookupOrDefault<scalar>("bundleRadius", 0);
-    const scalar zLo = min(bb.min().z() + R, bb.centre().z());
-    const scalar zHi = max(bb.max().z() - R, bb.centre().z());
-    for (point& p : x)
-    {
-        p.z() = min(max(p.z(), zLo), zHi);
-    }
+    keepBetweenMolds(x);
     project(x);
     split_[1] += timer.cpuTimeIncrement();
 
+    // The matrix around the segments' midpoint centres: their viscosity
+    // (contact mobilities, drag) and the weights of the reaction
+    pointField centres(segments_.size());
+    forAll(segments_, s)
+    {
+        centres[s] = 0.5*(xh[segments_[s].first()] + xh[segments_[s].second()]);
+    }
+    weigh(centres, alpha, mu);
+    split_[3] += timer.cpuTimeIncrement();
+    if (contact_.valid())
+    {
+        touch(x, dt);
+    }
+    split_[2] += timer.cpuTimeIncrement();
+
     // Drag of each segment: the matrix velocity at its centre (the mean of
     // its nodes' midpoint samples, exact in a linear flow like the fit
-    // itself) against its own; with it the reaction on the matrix
-    pointField centres(segments_.size());
+    // itself) against its own (contact included); with it the reaction on
+    // the matrix
     vectorField uRel(segments_.size());
     List<symmTensor> resistance(segments_.size());
     forAll(segments_, s)
     {
         const label a = segments_[s].first(), b = segments_[s].second();
-        centres[s] = 0.5*(xh[a] + xh[b]);
         const vector vs(0.5*(x[a] + x[b] - x_[a] - x_[b])/dt);
         uRel[s] = 0.5*(vh[a] + vh[b]) - vs;
         const vector p(normalised(x[b] - x[a]));
         resistance[s] = cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p));
     }
-    couple(centres, alpha, mu, uRel, resistance);
-    split_[2] += timer.cpuTimeIncrement();
+    react(uRel, resistance);
+    split_[3] += timer.cpuTimeIncrement();
 
     x_.transfer(x);
     cpuTime_ += timer.elapsedCpuTime();

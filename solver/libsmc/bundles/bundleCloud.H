@@ -44,6 +44,12 @@ Description
     (R >= cPar I), so that a matrix velocity that moves towards the
     bundles' own sees the drag fall as it would.
 
+    Contact (contact yes in bundleProperties): bundleContact, a normal
+    penalty against penetration and lubrication across the matrix film
+    between close segments, after the matrix has moved the nodes; the
+    drag then sees the bundles' own motion, contact included, so contact
+    forces reach the matrix through it.
+
     Parallel: every rank holds all bundles; each sums its own cells'
     contributions to the least-squares sums, a global sum makes every rank
     move the bundles identically, so bundles cross processor boundaries
@@ -69,6 +75,8 @@ SourceFiles
 #include "fvMatricesFwd.H"
 #include "indexedOctree.H"
 #include "treeDataPoint.H"
+#include "bundleContact.H"
+#include "FixedList.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -116,6 +124,20 @@ class bundleCloud
         vectorField reactionF_;
         scalarField reactionK_;
 
+        //- Matrix viscosity at the segment centres of the last step (Pa s)
+        scalarField eta_;
+
+        //- Gaussian weights of the cells around each segment centre: the
+        //  candidates of segment j are cells_[offset_[j] .. offset_[j+1]),
+        //  weight w (zero outside the radius), summed over all ranks W
+        labelList offset_;
+        labelList cells_;
+        scalarField weights_;
+        scalarField W_;
+
+        //- Contact between bundles (null without)
+        autoPtr<bundleContact> contact_;
+
         //- CPU seconds spent in move()
         scalar cpuTime_;
 
@@ -138,9 +160,9 @@ class bundleCloud
         mutable label searches_;
         mutable label reuses_;
 
-        //- Seconds in move(): sampling the matrix velocity, restoring the
-        //  lengths, drag and reaction
-        Vector<scalar> split_;
+        //- CPU seconds in move(): sampling the matrix velocity, restoring
+        //  the lengths, contact, drag and reaction
+        FixedList<scalar, 4> split_;
 
 
     // Private Member Functions
@@ -213,17 +235,34 @@ class bundleCloud
         //  mesh does not resolve (empty)
         tmp<pointField> inPlane(const pointField& pts) const;
 
-        //- Matrix viscosity at the segment centres (Gaussian-weighted mean,
-        //  summed over all ranks); with twoWay the reaction of the drags
-        //  spread with the same weights
-        void couple
+        //- Gaussian weights of the cells around the segment centres and
+        //  the matrix viscosity there (weighted mean, summed over all ranks)
+        void weigh
         (
             const pointField& centres,
             const volScalarField& alpha,
-            const volScalarField& mu,
+            const volScalarField& mu
+        );
+
+        //- Drag of the segments from their velocities relative to the
+        //  matrix; with twoWay its reaction spread with weigh()'s weights
+        void react
+        (
             const vectorField& uRel,
             const List<symmTensor>& resistance
         );
+
+        //- Keep the nodes between the molds (the mesh's z range), a
+        //  bundle radius away
+        void keepBetweenMolds(pointField& x) const;
+
+        //- Mobility of each node against the matrix (m/(N s)): the
+        //  inverse of half the drag resistance of its segments at x
+        List<symmTensor> nodeMobility(const pointField& x) const;
+
+        //- Contact over the step from x_ to x: lubrication, then the
+        //  normal penalty alternating with the lengths
+        void touch(pointField& x, const scalar dt);
 
 
 public:
@@ -289,14 +328,44 @@ public:
         //  of totalDrag() where the bundles lie in the SMC
         vector totalReaction() const;
 
+        //- Contact of the last step: pairs touching, largest overlap
+        //  beyond a pair's allowance relative to 2R, sum of the normal and of the lubrication forces'
+        //  magnitudes (N); zero without contact
+        label contacts() const
+        {
+            return contact_.valid() ? contact_->contacts() : 0;
+        }
+
+        scalar maxOverlap() const
+        {
+            return contact_.valid() ? contact_->maxOverlap() : 0;
+        }
+
+        //- Pairs still overlapping by the allowance they started with
+        label toleratedContacts() const
+        {
+            return contact_.valid() ? contact_->tolerated() : 0;
+        }
+
+        scalar contactForce() const
+        {
+            return contact_.valid() ? contact_->normalForce() : 0;
+        }
+
+        scalar lubricationForce() const
+        {
+            return contact_.valid() ? contact_->lubricationForce() : 0;
+        }
+
         //- Seconds spent moving bundles so far
         scalar cpuTime() const
         {
             return cpuTime_;
         }
 
-        //- Seconds so far sampling, restoring lengths, in drag and reaction
-        const Vector<scalar>& split() const
+        //- CPU seconds so far sampling, restoring lengths, in contact, in
+        //  drag and reaction
+        const FixedList<scalar, 4>& split() const
         {
             return split_;
         }

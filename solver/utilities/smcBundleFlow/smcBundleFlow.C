@@ -63,7 +63,14 @@ int main(int argc, char *argv[])
             << "  drag " << bundles.totalDrag()
             << "  bundle seconds " << bundles.cpuTime()
             << "  lists reused " << bundles.reuseFraction()
-            << "  split (sample project couple) " << bundles.split() << endl;
+            << "  split (sample project contact couple) ("
+            << bundles.split()[0] << ' ' << bundles.split()[1] << ' '
+            << bundles.split()[2] << ' ' << bundles.split()[3] << ')'
+            << "  contacts " << bundles.contacts()
+            << "  tolerated " << bundles.toleratedContacts()
+            << "  overlap " << bundles.maxOverlap()
+            << "  contact force " << bundles.contactForce()
+            << "  lubrication force " << bundles.lubricationForce() << endl;
         if (runTime.writeTime())
         {
             bundles.write();

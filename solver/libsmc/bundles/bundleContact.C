@@ -1,0 +1,474 @@
+/*---------------------------------------------------------------------------*\
+  foamsmc: compression molding of SMC
+\*---------------------------------------------------------------------------*/
+
+#include "bundleContact.H"
+#include "boundBox.H"
+#include "DynamicList.H"
+
+namespace
+{
+    // Uniform grid: origin, cell size, cells per direction
+    struct grid
+    {
+        Foam::point o;
+        Foam::vector h;
+        Foam::Vector<Foam::label> N;
+
+        Foam::label index(const Foam::point& p, const Foam::direction c) const
+        {
+            return Foam::min
+            (
+                Foam::max(Foam::label((p[c] - o[c])/h[c]), Foam::label(0)),
+                N[c] - 1
+            );
+        }
+    };
+}
+
+
+// * * * * * * * * * * * * * Static Member Functions * * * * * * * * * * * * //
+
+Foam::bundleContact::closest Foam::bundleContact::between
+(
+    const point& p0,
+    const point& p1,
+    const point& q0,
+    const point& q1
+)
+{
+    // Ericson, Real-Time Collision Detection (2005), 5.1.9: minimise
+    // |p0 + s d1 - q0 - t d2| over the unit square, clamping s then t
+    const vector d1(p1 - p0), d2(q1 - q0), r(p0 - q0);
+    const scalar a = d1 & d1, e = d2 & d2, f = d2 & r;
+    const scalar tiny = 1e-30;
+    scalar s = 0, t = 0;
+    if (a > tiny || e > tiny)
+    {
+        if (a <= tiny)
+        {
+            t = min(max(f/e, scalar(0)), scalar(1));
+        }
+        else
+        {
+            const scalar c = d1 & r;
+            if (e <= tiny)
+            {
+                s = min(max(-c/a, scalar(0)), scalar(1));
+            }
+            else
+            {
+                const scalar b = d1 & d2, den = a*e - b*b;
+                // parallel segments (den = 0): any s, take 0
+                s = den > tiny*a*e ? min(max((b*f - c*e)/den, scalar(0)), scalar(1)) : 0;
+                t = (b*s + f)/e;
+                if (t < 0)
+                {
+                    t = 0;
+                    s = min(max(-c/a, scalar(0)), scalar(1));
+                }
+                else if (t > 1)
+                {
+                    t = 1;
+                    s = min(max((b - c)/a, scalar(0)), scalar(1));
+                }
+            }
+        }
+    }
+    const vector gap((p0 + s*d1) - (q0 + t*d2));
+    const scalar d = mag(gap);
+    vector n;
+    if (d > 1e-12*(sqrt(a) + sqrt(e)))
+    {
+        n = gap/d;
+    }
+    else
+    {
+        // axes intersect: across both, upwards (stacked sheets)
+        n = d1 ^ d2;
+        const scalar mn = mag(n);
+        n = mn > tiny ? n/mn : vector(0, 0, 1);
+        if (n.z() < 0) n = -n;
+    }
+    return closest{s, t, n, d};
+}
+
+
+Foam::symmTensor Foam::bundleContact::pointMobility
+(
+    const labelPair& seg,
+    const scalar s,
+    const List<symmTensor>& m
+)
+{
+    return sqr(1 - s)*m[seg.first()] + sqr(s)*m[seg.second()];
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
+:
+    R_(R),
+    stiffness_(dict.lookupOrDefault<scalar>("contactStiffness", 0)),
+    lubrication_(dict.lookupOrDefault<bool>("lubrication", true)),
+    range_(dict.lookupOrDefault<scalar>("lubricationRange", R)),
+    minGap_(dict.lookupOrDefault<scalar>("lubricationMinGap", 0.1*R)),
+    sweeps_(dict.lookupOrDefault<label>("contactSweeps", 2)),
+    contacts_(0),
+    tolerated_(0),
+    overlap_(0),
+    normalForce_(0),
+    lubricationForce_(0)
+{
+    if (R_ <= 0)
+    {
+        FatalIOErrorInFunction(dict)
+            << "contact needs bundleRadius > 0 (m), got " << R_
+            << exit(FatalIOError);
+    }
+    if (minGap_ <= 0 || range_ < 0 || sweeps_ < 1)
+    {
+        FatalIOErrorInFunction(dict)
+            << "expected lubricationMinGap > 0, lubricationRange >= 0 and "
+            << "contactSweeps >= 1" << exit(FatalIOError);
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::bundleContact::detect
+(
+    const pointField& x,
+    const List<labelPair>& segments
+)
+{
+    pairs_.clear();
+    const label n = segments.size();
+    if (n < 2) return;
+
+    // Two segments are candidates when their axes are within reach: the
+    // contact, the lubrication film and a margin for the step's sweeps
+    const scalar reach = 2*R_ + (lubrication_ ? range_ : 0) + 0.5*R_;
+
+    // Bounding boxes grown by reach/2: two overlap iff the segments may be
+    // within reach
+    pointField lo(n), hi(n);
+    scalar longest = 0;
+    forAll(segments, j)
+    {
+        const point& a = x[segments[j].first()];
+        const point& b = x[segments[j].second()];
+        lo[j] = min(a, b) - vector::one*0.5*reach;
+        hi[j] = max(a, b) + vector::one*0.5*reach;
+        longest = max(longest, mag(b - a));
+    }
+    const boundBox bb(x, false);
+
+    // Cells half a segment across and the reach high (a planar stack's
+    // segments lie in one or two layers), fewer if that would be many more
+    // cells than segments
+    vector h(0.5*longest, 0.5*longest, reach);
+    h = max(h, vector::one*reach);
+    Vector<label> N;
+    for (direction c = 0; c < 3; ++c)
+    {
+        N[c] = max(label(bb.span()[c]/h[c]) + 1, 1);
+    }
+    while (scalar(N.x())*N.y()*N.z() > 8.0*n + 1000)
+    {
+        h *= 1.25;
+        for (direction c = 0; c < 3; ++c)
+        {
+            N[c] = max(label(bb.span()[c]/h[c]) + 1, 1);
+        }
+    }
+    const point o(bb.min() - vector::one*0.5*reach);
+    const grid cells{o, h, N};
+
+    // Compressed rows: the segments whose boxes touch each cell are
+    // members[count[cell] .. count[cell + 1])
+    labelList count(N.x()*N.y()*N.z() + 1, 0);
+    List<Vector<label>> first(n), last(n);
+    for (label j = 0; j < n; ++j)
+    {
+        for (direction c = 0; c < 3; ++c)
+        {
+            first[j][c] = cells.index(lo[j], c);
+            last[j][c] = cells.index(hi[j], c);
+        }
+        for (label k = first[j].z(); k <= last[j].z(); ++k)
+        for (label jj = first[j].y(); jj <= last[j].y(); ++jj)
+        for (label i = first[j].x(); i <= last[j].x(); ++i)
+        {
+            ++count[i + N.x()*(jj + N.y()*k) + 1];
+        }
+    }
+    for (label c = 1; c < count.size(); ++c)
+    {
+        count[c] += count[c - 1];
+    }
+    labelList members(count.last());
+    labelList next(count);
+    for (label j = 0; j < n; ++j)
+    {
+        for (label k = first[j].z(); k <= last[j].z(); ++k)
+        for (label jj = first[j].y(); jj <= last[j].y(); ++jj)
+        for (label i = first[j].x(); i <= last[j].x(); ++i)
+        {
+            members[next[i + N.x()*(jj + N.y()*k)]++] = j;
+        }
+    }
+
+    // Each pair once: in the cell holding the lower corner of the overlap
+    // of their boxes
+    DynamicList<labelPair> found(4*n);
+    const scalar reach2 = sqr(reach);
+    for (label a = 0; a < n; ++a)
+    {
+        const labelPair& A = segments[a];
+        for (label k = first[a].z(); k <= last[a].z(); ++k)
+        for (label jj = first[a].y(); jj <= last[a].y(); ++jj)
+        for (label i = first[a].x(); i <= last[a].x(); ++i)
+        {
+            const label cell = i + N.x()*(jj + N.y()*k);
+            for (label e = count[cell]; e < count[cell + 1]; ++e)
+            {
+                const label b = members[e];
+                if (b <= a) continue;
+                if
+                (
+                    lo[b].x() > hi[a].x() || lo[a].x() > hi[b].x()
+                 || lo[b].y() > hi[a].y() || lo[a].y() > hi[b].y()
+                 || lo[b].z() > hi[a].z() || lo[a].z() > hi[b].z()
+                )
+                {
+                    continue;
+                }
+                const point corner(max(lo[a], lo[b]));
+                if
+                (
+                    cells.index(corner, 0) != i || cells.index(corner, 1) != jj
+                 || cells.index(corner, 2) != k
+                )
+                {
+                    continue;
+                }
+                const labelPair& B = segments[b];
+                if
+                (
+                    A.first() == B.first() || A.first() == B.second()
+                 || A.second() == B.first() || A.second() == B.second()
+                )
+                {
+                    continue;               // neighbours in a chain
+                }
+                const scalar d = between
+                (
+                    x[A.first()], x[A.second()], x[B.first()], x[B.second()]
+                ).d;
+                if (sqr(d) < reach2)
+                {
+                    found.append(labelPair(a, b));
+                }
+            }
+        }
+    }
+    pairs_.transfer(found);
+    target_.setSize(pairs_.size());
+    target_ = 0;
+}
+
+
+void Foam::bundleContact::lubricate
+(
+    const pointField& x0,
+    pointField& x,
+    const List<labelPair>& segments,
+    const scalarField& eta,
+    const List<symmTensor>& m,
+    const scalar dt
+)
+{
+    if (!lubrication_ || dt <= 0) return;
+
+    // Pair by pair (Gauss-Seidel): the film's impulse (force dt) of each
+    // close pair, applied before the next pair is looked at
+    const scalar da = 2*R_;
+    forAll(pairs_, p)
+    {
+        const labelPair& A = segments[pairs_[p].first()];
+        const labelPair& B = segments[pairs_[p].second()];
+        const closest c
+        (
+            between(x[A.first()], x[A.second()], x[B.first()], x[B.second()])
+        );
+        const scalar g = c.d - da;
+        if (g >= range_) continue;
+
+        // relative tangential velocity of the two points over the step
+        const vector va
+        (
+            ((1 - c.s)*(x[A.first()] - x0[A.first()])
+           + c.s*(x[A.second()] - x0[A.second()]))/dt
+        );
+        const vector vb
+        (
+            ((1 - c.t)*(x[B.first()] - x0[B.first()])
+           + c.t*(x[B.second()] - x0[B.second()]))/dt
+        );
+        vector w(va - vb);
+        w -= (w & c.n)*c.n;
+
+        // film over the crossing area d_a^2/|sin phi|, at most d_a l
+        const vector pa(x[A.second()] - x[A.first()]);
+        const vector pb(x[B.second()] - x[B.first()]);
+        const scalar la = mag(pa), lb = mag(pb);
+        const scalar sinPhi = mag(pa ^ pb)/max(la*lb, VSMALL);
+        const scalar area = min(sqr(da)/max(sinPhi, VSMALL), da*min(la, lb));
+        const scalar c0 =
+            0.5*(eta[pairs_[p].first()] + eta[pairs_[p].second()])
+           *area/max(g, minGap_);
+
+        // relative velocity after: (I + c M)^-1 w, M the pair's mobility
+        const symmTensor M(pointMobility(A, c.s, m) + pointMobility(B, c.t, m));
+        const vector J(-c0*dt*(inv(symmTensor::I + c0*M) & w));
+        lubricationForce_ += mag(J)/dt;
+        x[A.first()] += (1 - c.s)*(m[A.first()] & J);
+        x[A.second()] += c.s*(m[A.second()] & J);
+        x[B.first()] -= (1 - c.t)*(m[B.first()] & J);
+        x[B.second()] -= c.t*(m[B.second()] & J);
+    }
+}
+
+
+void Foam::bundleContact::setTargets
+(
+    const pointField& x,
+    const List<labelPair>& segments,
+    const List<symmTensor>& m,
+    const scalar dt
+)
+{
+    // Implicit penalty over the step: the overlap delta falls to
+    // delta/(1 + k n.M.n dt); never below the pair's allowance
+    forAll(pairs_, p)
+    {
+        target_[p] = allowance_.lookup(pairs_[p], 0);
+        if (stiffness_ <= 0) continue;
+        const labelPair& A = segments[pairs_[p].first()];
+        const labelPair& B = segments[pairs_[p].second()];
+        const closest c
+        (
+            between(x[A.first()], x[A.second()], x[B.first()], x[B.second()])
+        );
+        const scalar delta = 2*R_ - c.d;
+        if (delta <= 0) continue;
+        const scalar mob =
+            c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
+        target_[p] = max(target_[p], delta/(1 + stiffness_*mob*dt));
+    }
+}
+
+
+Foam::scalar Foam::bundleContact::separate
+(
+    pointField& x,
+    const List<labelPair>& segments,
+    const List<symmTensor>& m,
+    const scalar dt
+)
+{
+    // Pair by pair (Gauss-Seidel): the impulse that removes its overlap
+    // beyond the target, applied before the next pair is looked at
+    scalar worst = 0;
+    forAll(pairs_, p)
+    {
+        const labelPair& A = segments[pairs_[p].first()];
+        const labelPair& B = segments[pairs_[p].second()];
+        const closest c
+        (
+            between(x[A.first()], x[A.second()], x[B.first()], x[B.second()])
+        );
+        const scalar delta = 2*R_ - c.d - target_[p];
+        if (delta <= 0) continue;
+        worst = max(worst, delta/(2*R_));
+        const scalar lambda =
+            delta
+           /(c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n);
+        const vector J(lambda*c.n);
+        x[A.first()] += (1 - c.s)*(m[A.first()] & J);
+        x[A.second()] += c.s*(m[A.second()] & J);
+        x[B.first()] -= (1 - c.t)*(m[B.first()] & J);
+        x[B.second()] -= c.t*(m[B.second()] & J);
+        if (dt > 0)
+        {
+            normalForce_ += lambda/dt;
+        }
+    }
+    return worst;
+}
+
+
+void Foam::bundleContact::tolerate
+(
+    const pointField& x,
+    const List<labelPair>& segments
+)
+{
+    allowance_.clear();
+    forAll(pairs_, p)
+    {
+        const labelPair& A = segments[pairs_[p].first()];
+        const labelPair& B = segments[pairs_[p].second()];
+        const scalar delta = 2*R_ - between
+        (
+            x[A.first()], x[A.second()], x[B.first()], x[B.second()]
+        ).d;
+        if (delta > 0)
+        {
+            allowance_.set(pairs_[p], delta);
+        }
+    }
+    tolerated_ = allowance_.size();
+}
+
+
+void Foam::bundleContact::finish
+(
+    const pointField& x,
+    const List<labelPair>& segments
+)
+{
+    // Touching: within a part in 1e6 of 2R (a removed overlap); an
+    // allowance shrinks to the overlap left, and goes once it is open
+    // (a pair out of the candidates has opened by more than the margin)
+    HashTable<scalar, labelPair, labelPair::Hash<>> kept(2*allowance_.size() + 1);
+    contacts_ = 0;
+    overlap_ = 0;
+    forAll(pairs_, p)
+    {
+        const labelPair& A = segments[pairs_[p].first()];
+        const labelPair& B = segments[pairs_[p].second()];
+        const scalar delta = 2*R_ - between
+        (
+            x[A.first()], x[A.second()], x[B.first()], x[B.second()]
+        ).d;
+        if (delta > -2e-6*R_)
+        {
+            ++contacts_;
+        }
+        const scalar allowed = allowance_.lookup(pairs_[p], 0);
+        overlap_ = max(overlap_, (delta - allowed)/(2*R_));
+        if (allowed > 0 && delta > 0)
+        {
+            kept.set(pairs_[p], min(allowed, delta));
+        }
+    }
+    allowance_.transfer(kept);
+    tolerated_ = allowance_.size();
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,265 @@
+/*---------------------------------------------------------------------------*\
+  foamsmc: compression molding of SMC
+-------------------------------------------------------------------------------
+Class
+    Foam::bundleContact
+
+Description
+    Contact between fiber bundles (physics notes 5; paper section 3.2): the
+    segments are cylinders of the bundles' radius R; two segments closer
+    than 2R overlap, and the thin matrix film between two segments shears.
+
+    In the overdamped, stiff-drag motion of bundleCloud a force f on a node
+    moves it by M.f dt against the matrix, with the node's mobility
+    M = Z^-1, Z half the drag resistance eta l [cPar p p + cPerp (I - p p)]
+    of each segment at the node: the drag then sees exactly the opposite
+    of the contact force (a single segment pushed at its centre), and
+    contact conserves momentum. A force at the point s of a segment
+    (s = 0 .. 1 from its first node) goes to the two nodes as (1 - s) and
+    s: the point's mobility is (1 - s)^2 M_0 + s^2 M_1, and a pair's
+    relative mobility M the sum of its two points'. Both contact laws are taken implicitly over the step,
+    so neither limits it:
+
+    - Normal, a linear penalty k against penetration: over the step the
+      overlap delta the flow produced falls to delta/(1 + beta),
+      beta = k n.M.n dt, with the force f = k delta/(1 + beta). Without
+      contactStiffness the penalty is rigid (beta -> infinity): overlaps
+      are removed each step, the limit the stiff drag takes for the
+      matrix too.
+
+    - Tangential, lubrication (paper eq. for sigma_c): between segments
+      whose surfaces are less than lubricationRange apart the film of
+      thickness t = max(g, lubricationMinGap) over the crossing area
+      d_a^2/|sin phi| (d_a = 2R; at most d_a l for near-parallel segments)
+      carries f = -eta d_a^2/(|sin phi| t) dv_t, dv_t the relative
+      tangential velocity. Implicitly dv_t falls to (I + c M)^-1.dv_t,
+      c = eta d_a^2/(|sin phi| t): the minimum gap is the cap the paper
+      puts on this stress, the implicit step needs none for stability.
+
+    The pair forces are equal and opposite, so contact moves momentum
+    between bundles and never creates any: the bundles' total drag on the
+    matrix is unchanged by it.
+
+    Pairs: a uniform grid over the segments' bounding boxes (cells of half
+    a segment across, the contact reach high), found once per step with a
+    margin, O(n) for n segments at the density of a stack; candidates are
+    segments of different bundles or of the same bundle not sharing a node.
+    Overlaps a population starts with (a generated stack is drawn at random
+    and interpenetrates) are tolerated but never deepen: a pair's allowance
+    is the least overlap it has had, so the contact forbids any increase
+    and an overlap the flow opens never closes again. Removing them at the
+    start instead would move the nodes by up to a millimetre, and removing
+    them during the run would inject their forces into the matrix.
+
+SourceFiles
+    bundleContact.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef bundleContact_H
+#define bundleContact_H
+
+#include "dictionary.H"
+#include "pointField.H"
+#include "labelPair.H"
+#include "scalarField.H"
+#include "symmTensorField.H"
+#include "labelPairHashes.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+
+class bundleContact
+{
+public:
+
+    //- Closest points of two segments: parameters s, t along them (0 .. 1),
+    //  the unit normal n from the second's point to the first's and the
+    //  distance d between the axes (m)
+    struct closest
+    {
+        scalar s;
+        scalar t;
+        vector n;
+        scalar d;
+    };
+
+    //- Closest points of segments p0-p1 and q0-q1
+    static closest between
+    (
+        const point& p0,
+        const point& p1,
+        const point& q0,
+        const point& q1
+    );
+
+
+private:
+
+    // Private data
+
+        //- Bundle radius (m): axes 2R apart touch
+        scalar R_;
+
+        //- Penalty stiffness (N/m); <= 0: rigid
+        scalar stiffness_;
+
+        //- Lubrication between surfaces closer than range_ (m), sheared
+        //  film at least minGap_ thick (m)
+        bool lubrication_;
+        scalar range_;
+        scalar minGap_;
+
+        //- Jacobi sweeps per step (normal contact and lengths alternately)
+        label sweeps_;
+
+        //- Candidate segment pairs of this step and their target overlaps
+        List<labelPair> pairs_;
+        scalarField target_;
+
+        //- Overlap each pair may keep (m): the least it has had since the
+        //  population was read
+        HashTable<scalar, labelPair, labelPair::Hash<>> allowance_;
+
+        //- Last step: pairs in contact, pairs with an allowance, largest
+        //  overlap beyond the allowance (relative to 2R), sum of the normal
+        //  and of the lubrication forces' magnitudes (N)
+        label contacts_;
+        label tolerated_;
+        scalar overlap_;
+        scalar normalForce_;
+        scalar lubricationForce_;
+
+
+    // Private Member Functions
+
+        //- Mobility of the point s of a segment (m/(N s))
+        static symmTensor pointMobility
+        (
+            const labelPair& seg,
+            const scalar s,
+            const List<symmTensor>& m
+        );
+
+
+public:
+
+    // Constructors
+
+        //- From bundleProperties' entries (contactStiffness,
+        //  lubrication, lubricationRange, lubricationMinGap,
+        //  contactSweeps) and the bundle radius R (m)
+        bundleContact(const dictionary& dict, const scalar R);
+
+
+    // Member Functions
+
+        //- The candidate pairs at the node positions x
+        void detect
+        (
+            const pointField& x,
+            const List<labelPair>& segments
+        );
+
+        //- Lubrication of the close pairs over the step dt from x0 to x:
+        //  their relative tangential motion falls implicitly. eta per
+        //  segment (Pa s), m the node mobilities (m/(N s))
+        void lubricate
+        (
+            const pointField& x0,
+            pointField& x,
+            const List<labelPair>& segments,
+            const scalarField& eta,
+            const List<symmTensor>& m,
+            const scalar dt
+        );
+
+        //- Set the overlaps the normal penalty leaves of the flow's ones
+        //  at x this step (the allowances when rigid)
+        void setTargets
+        (
+            const pointField& x,
+            const List<labelPair>& segments,
+            const List<symmTensor>& m,
+            const scalar dt
+        );
+
+        //- One Jacobi sweep towards the target overlaps, moving x; adds
+        //  the forces (N) when dt > 0; returns the largest overlap beyond
+        //  its target relative to 2R
+        scalar separate
+        (
+            pointField& x,
+            const List<labelPair>& segments,
+            const List<symmTensor>& m,
+            const scalar dt
+        );
+
+        //- The overlaps of the population at x are its allowances
+        void tolerate(const pointField& x, const List<labelPair>& segments);
+
+        //- Candidate pairs of the step
+        label pairs() const
+        {
+            return pairs_.size();
+        }
+
+        //- Statistics of the last step
+        label sweeps() const
+        {
+            return sweeps_;
+        }
+
+        label contacts() const
+        {
+            return contacts_;
+        }
+
+        scalar maxOverlap() const
+        {
+            return overlap_;
+        }
+
+        //- Pairs still overlapping by their allowance
+        label tolerated() const
+        {
+            return tolerated_;
+        }
+
+        scalar normalForce() const
+        {
+            return normalForce_;
+        }
+
+        scalar lubricationForce() const
+        {
+            return lubricationForce_;
+        }
+
+        //- Reset the step's statistics
+        void clearStatistics()
+        {
+            contacts_ = 0;
+            tolerated_ = 0;
+            overlap_ = 0;
+            normalForce_ = 0;
+            lubricationForce_ = 0;
+        }
+
+        //- At the step's final positions: the statistics, and the
+        //  allowances that shrank
+        void finish(const pointField& x, const List<labelPair>& segments);
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //
