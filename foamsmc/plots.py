@@ -47,24 +47,51 @@ def orientation_field_figure(centroids, A, alpha, title: str = ""):
     return fig
 
 
-def bundles_top_view(bundles, title: str = ""):
-    """Top view (x-y) of a bundle population: tagged bundles coloured by sheet, the others
-    faint, like the paper's picture of the coloured centre sheet."""
+def bundles_top_view(bundles, title: str = "", window: float = 0.04, bin: float = 5e-3):
+    """Top view (x-y) of a bundle population, like the paper's picture of the coloured centre
+    sheet. Above: each sheet's share of the fiber length along the charge (``bin`` wide, m),
+    where the sheets went: a centre sheet squeezed out leads at the front, a stack sliding on
+    its hot bottom has its lowest sheet ahead. Below: the bundles themselves in the last
+    ``window`` (m) before the front, tagged ones coloured by sheet, the others faint."""
     from matplotlib.collections import LineCollection
 
-    segs = bundles.segment_ends()[:, :, :2] * 1e3
+    ends = bundles.segment_ends()[:, :, :2]
     which = bundles.segment_bundle()
     tagged = bundles.tagged[which]
-    fig, ax = plt.subplots(figsize=(11, 3.2), layout="constrained")
-    thin = min(0.6, 40 / np.sqrt(max(bundles.count, 1)))          # dense populations stay legible
-    ax.add_collection(LineCollection(segs[~tagged], colors="0.85", linewidths=0.5 * thin))
-    sheets = bundles.sheet[which][tagged]
-    colors = [f"C{(k - 1) % 10}" for k in sheets]
-    ax.add_collection(LineCollection(segs[tagged], colors=colors, linewidths=thin))
-    ax.autoscale()
-    ax.set_aspect("equal")
-    ax.set(xlabel="x (mm)", ylabel="y (mm)",
-           title=title or f"{bundles.count} bundles, {int(bundles.tagged.sum())} tagged")
+    sheet = bundles.sheet[which]
+    x = ends.mean(axis=1)[:, 0]
+    length = np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
+    fig, ax = plt.subplots(2, 1, figsize=(11, 6), layout="constrained", height_ratios=[1, 1.2])
+
+    edges = np.arange(x.min(), x.max() + bin, bin)
+    total, _ = np.histogram(x, edges, weights=length)
+    centres = 0.5 * (edges[1:] + edges[:-1]) * 1e3
+    sheets = np.unique(bundles.sheet)
+    for k in sheets:
+        part, _ = np.histogram(x, edges, weights=length * (sheet == k))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            share = np.where(total > 0, part / total, np.nan)
+        marked = bool(bundles.tagged[bundles.sheet == k].any())
+        ax[0].plot(centres, share, color=f"C{(k - 1) % 10}", lw=1.8 if marked else 0.8,
+                   label=f"sheet {k}" + (" (tagged)" if marked else ""))
+    ax[0].axhline(1 / len(sheets), color="k", lw=0.5, ls=":")
+    ax[0].set(ylabel="share of fiber length", ylim=(0, None), xlim=(centres[0], centres[-1]),
+              title=title or f"{bundles.count} bundles, {int(bundles.tagged.sum())} tagged")
+    ax[0].legend(ncol=len(sheets), fontsize="small", loc="upper left")
+
+    front = ends[:, :, 0].max()
+    near = x > front - window
+    segs = ends[near] * 1e3
+    near_tagged = tagged[near]
+    thin = min(0.8, 30 / np.sqrt(max(near.sum(), 1)))       # dense populations stay legible
+    ax[1].add_collection(LineCollection(segs[~near_tagged], colors="0.8",
+                                        linewidths=0.5 * thin))
+    colors = [f"C{(k - 1) % 10}" for k in sheet[near][near_tagged]]
+    ax[1].add_collection(LineCollection(segs[near_tagged], colors=colors, linewidths=thin))
+    ax[1].autoscale()
+    ax[1].set_aspect("equal")
+    ax[1].set(xlabel="x (mm)", ylabel="y (mm)",
+              title=f"the last {window * 1e3:g} mm before the front: tagged bundles coloured")
     return fig
 
 

@@ -91,7 +91,8 @@ def compacting_squeeze(case, t_out: np.ndarray) -> np.ndarray:
 def test_compacting_squeeze_against_the_exact_ode(tmp_path):
     """The strip compacts while it spreads (the 1D model's problem with plug flow exact):
     press force within 3.5 % of the ODE once started (after 2 ms: the run starts from the
-    incompressible potential flow, 4 times the compacting force), SMC mass within 0.1 %."""
+    incompressible potential flow, 4 times the compacting force), SMC mass within 1e-4 (the
+    phase fraction in every outer iteration: once per step it drifts by 5.7e-4)."""
     case, p = run(tmp_path / "squeeze", "material.friction.lambda=0 Pa s/m")
     t = p["t"]
     exact = compacting_squeeze(case, t)
@@ -106,4 +107,4 @@ def test_compacting_squeeze_against_the_exact_ode(tmp_path):
           f"{p['F'][0] / exact[0] - 1:+.2f}); mass {mass:.1e}")
     assert exact[0] < 0.3 * incompressible                # the compaction matters here
     assert np.abs(err).max() < 0.035
-    assert mass < 1e-3
+    assert mass < 1e-4          # 5.7e-4 with the phase fraction once per step

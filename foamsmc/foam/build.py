@@ -365,6 +365,10 @@ def render(case: Case) -> dict[str, str]:
         "maxDeltaT": num(f.max_delta_t),
         "nOuter": str(f.outer_correctors), "forceTolerance": num(f.force_tolerance),
         "pRelaxation": num(f.pressure_relaxation),
+        # compacting, the SMC's phase fraction in every outer iteration: once per step its
+        # compaction source lags the pressure and the SMC's mass drifts (0.7 % over the 75 %
+        # trial); incompressible, once per step is 25 % faster and changes nothing
+        "alphaOuter": "yes" if f.compaction else "no",
         "boxMin": vec([-c for c in margin]),
         "boxMax": vec((g.stack_length, margin[1], 2 * margin[2])),
         "n": str(f.processors),

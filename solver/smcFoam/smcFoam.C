@@ -93,6 +93,13 @@ int main(int argc, char *argv[])
         pimple.dict().lookupOrDefault("alphaOuterCorrectors", true)
     );
 
+    // The SMC's mass kept to its conservative balance after the outer
+    // iterations (smcMassEqn.H)
+    bool smcMassCorrection
+    (
+        pimple.dict().lookupOrDefault("smcMassCorrection", true)
+    );
+
     bool checkMeshCourantNo
     (
         pimple.dict().lookupOrDefault("checkMeshCourantNo", false)
@@ -127,6 +134,8 @@ int main(int argc, char *argv[])
          == "cell";
         alphaOuterCorrectors =
             pimple.dict().lookupOrDefault("alphaOuterCorrectors", true);
+        smcMassCorrection =
+            pimple.dict().lookupOrDefault("smcMassCorrection", true);
         checkMeshCourantNo =
             pimple.dict().lookupOrDefault
             (
@@ -202,6 +211,8 @@ int main(int argc, char *argv[])
             Info<< "PIMPLE: force " << pimple.force() << " N, change "
                 << pimple.forceChange() << endl;
         }
+
+        #include "smcMassEqn.H"
 
         {
             // grad(U) at the end of the step: orientation, force, sensors

@@ -1,0 +1,58 @@
+// The SMC's mass over the step, conservative (as rhoPimpleFoam's rhoEqn.H
+// keeps rho to continuity beside the thermodynamic rho(p)):
+//
+//     (alpha1 rho1 V)^(n+1) = (alpha1 rho1 V)^n - dt sum_f alphaPhi rho1f,
+//
+// the step's phase-fraction flux times the face density. That mass is
+// shared as alpha1 = min(m/rho1(p), 1) and rho1 = m/alpha1: rho1 keeps the
+// EOS's value where the SMC has room (the flow front) and takes up, where a
+// cell is full, the mismatch the pressure equation leaves between rho1(p)
+// and continuity when its outer iterations stop (a relaxed pressure, the
+// force tolerance): without it that mismatch accumulated to -0.36 % of the
+// SMC's mass over the 75 % trial. The next pressure equation starts from
+// this rho1 (its old-time value) and sets rho1(p) again; sums over the cells
+// telescope, so the mass changes by what leaves through the vent
+// (pressForce.H) to round-off.
+if (smcMassCorrection && !compaction.incompressible())
+{
+    const surfaceScalarField massPhi(alphaPhiStep*fvc::interpolate(rho1));
+
+    scalarField m
+    (
+        alpha1.oldTime().primitiveField()*rho1.oldTime().primitiveField()
+    );
+    if (mesh.moving())
+    {
+        m *= mesh.V0().field()/mesh.V().field();
+    }
+    m -=
+        runTime.deltaTValue()
+       *fvc::surfaceIntegrate(massPhi)().primitiveField();
+
+    scalarField& a = alpha1.primitiveFieldRef();
+    scalarField& r = rho1.primitiveFieldRef();
+    scalar dAlpha = 0, dRho = 0, lost = 0;
+    forAll(m, celli)
+    {
+        const scalar a1 = min(max(m[celli]/r[celli], scalar(0)), scalar(1));
+        dAlpha = max(dAlpha, mag(a1 - a[celli]));
+        if (a1 > 1e-6)
+        {
+            dRho = max(dRho, mag(m[celli]/a1/r[celli] - 1));
+            r[celli] = m[celli]/a1;
+        }
+        else
+        {
+            lost += (m[celli] - a1*r[celli])*mesh.V()[celli];
+        }
+        a[celli] = a1;
+    }
+    alpha1.correctBoundaryConditions();
+    alpha2 = 1.0 - alpha1;
+    rho = alpha1*rho1 + alpha2*rho2;
+
+    Info<< "SMC mass: alpha1 changed by at most " << returnReduce(dAlpha, maxOp<scalar>())
+        << ", rho1 off rho1(p) by at most " << returnReduce(dRho, maxOp<scalar>())
+        << ", " << press.widthScale()*returnReduce(lost, sumOp<scalar>())
+        << " kg left in emptied cells" << endl;
+}
