@@ -120,3 +120,31 @@ def test_without_contact_the_pair_interpenetrates(tmp_path):
     gap = x[0:2, 2].mean() - x[2:4, 2].mean()
     assert gap == pytest.approx(1e-3 * np.exp(-t), rel=1e-3)
     assert gap < 2 * R
+
+
+def test_dense_population_on_two_ranks_as_serial(tmp_path):
+    """A dense planar-isotropic population (10 % fibers, 4-segment bundles) in planar
+    elongation with contact, serial and on 2 ranks (each rank takes its share of the pairs,
+    the moves summed): nodes within 1 % of a segment length of each other; the contact holds
+    (no pair more than 10 % of 2R beyond what it started with) and lengths stay exact."""
+    from foamsmc.bundles import generate
+    b = generate(0.03, 0.05, 4.5e-3, bundle_length=10e-3, segment_length=2.5e-3,
+                 area=0.03e-6, volume_fraction=0.10, sheets=1, tagged=[], seed=4)
+    nodes = b.nodes + np.array([0.01, 0.0, 0.0])
+    runs = {r: flow_case(tmp_path / f"ranks{r}", lambda c: np.column_stack(
+        [0.5 * c[:, 0], 0 * c[:, 0], -0.5 * c[:, 2]]), nodes, b.start, dt=0.01, end=0.5,
+        write=0.5, ranks=r, contact=True) for r in (1, 2)}
+    (_, x1), (_, x2) = written(runs[1])[-1], written(runs[2])[-1]
+    apart = np.abs(x1 - x2).max()
+    contacts, deep = log_column(runs[1], "contacts"), log_column(runs[1], "deep")
+    tolerated = log_column(runs[1], "tolerated")
+    seg = b.segment_nodes()
+    lengths = np.linalg.norm(x1[seg[:, 1]] - x1[seg[:, 0]], axis=1)
+    lengths0 = np.linalg.norm(nodes[seg[:, 1]] - nodes[seg[:, 0]], axis=1)
+    print(f"\n{b.count} bundles: {contacts[-1]:.0f} pairs touching ({tolerated[0]:.0f} -> "
+          f"{tolerated[-1]:.0f} initial overlaps tolerated), at most {deep.max():.0f} beyond "
+          f"them by > 10 % of 2R; 2 ranks vs serial {apart:.1e} m apart")
+    assert contacts[-1] > 100
+    assert deep.max() == 0
+    assert apart < 0.01 * 2.5e-3
+    np.testing.assert_allclose(lengths, lengths0, rtol=1e-6)

@@ -19,7 +19,7 @@ from foamsmc.bundles.generation import Bundles, write_vtu
 #: What smcFoam writes per step (postProcessing/bundles.dat), in order.
 DAT_COLUMNS = ("t", "lengthError", "dragX", "dragY", "dragZ", "power", "reactionX",
                "reactionY", "reactionZ", "matrixSeconds", "bundleSeconds", "contacts",
-               "toleratedContacts", "overlap", "contactForce", "lubricationForce")
+               "toleratedContacts", "deepContacts", "overlap", "contactForce", "lubricationForce")
 
 
 def read_csv(path: str | Path, area: float) -> Bundles:
@@ -101,4 +101,9 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
         lines.append(f"  bundle length error       {s['lengthError'].max():.1e} (largest)")
         lines.append(f"  CPU seconds               matrix {matrix:.1f}, bundles {bundle:.1f} "
                      f"({bundle / max(matrix, 1e-12):.2f} x the matrix)")
+        if "deepContacts" in s and s["contacts"][-1] > 0:
+            lines.append(f"  bundle contact            {s['contacts'][-1]:.0f} segment pairs touching "
+                         f"at the end, {s['toleratedContacts'][-1]:.0f} of them by an initial "
+                         f"overlap; at most {s['deepContacts'].max():.0f} pairs beyond it by "
+                         f"> 10 % of 2R (largest {s['overlap'].max():.2f} of 2R)")
     return lines

@@ -3,8 +3,9 @@
 // without them smcFoam is the macroscale model alone.
 // postProcessing/bundles.dat: per step the bundles' length error, total drag
 // and its power, the CPU split between the matrix and the bundles, and the
-// bundles' contact (pairs touching, initial overlaps still tolerated, the
-// largest overlap beyond them relative to 2R, sums of
+// bundles' contact (pairs touching, initial overlaps still tolerated, pairs
+// beyond them by more than 10 % of 2R, the largest overlap beyond them
+// relative to 2R, sums of
 // the normal and the lubrication forces' magnitudes)
 
 autoPtr<bundleCloud> bundles;
@@ -23,7 +24,7 @@ if (isFile(runTime.globalPath()/runTime.constant()/"bundleProperties"))
         bundlesDat()
             << "# t(s) lengthError dragX(N) dragY(N) dragZ(N) power(W)"
             << " reactionX(N) reactionY(N) reactionZ(N)"
-            << " matrixSeconds bundleSeconds contacts toleratedContacts overlap"
+            << " matrixSeconds bundleSeconds contacts toleratedContacts deepContacts overlap"
             << " contactForce(N) lubricationForce(N)" << nl;
     }
 }

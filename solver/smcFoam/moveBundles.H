@@ -17,7 +17,8 @@ if (bundles.valid())
     if (bundles->contacts())
     {
         Info<< ", contacts " << bundles->contacts() << " ("
-            << bundles->toleratedContacts() << " initial overlaps tolerated, overlap beyond them "
+            << bundles->toleratedContacts() << " initial overlaps tolerated; "
+            << bundles->deepContacts() << " beyond them by > 10 % of 2R, at most "
             << bundles->maxOverlap() << ")";
     }
     Info<< endl;
@@ -31,6 +32,7 @@ if (bundles.valid())
             << reaction.y() << ' ' << reaction.z() << ' '
             << matrixSeconds << ' ' << bundleSeconds << ' '
             << bundles->contacts() << ' ' << bundles->toleratedContacts() << ' '
+            << bundles->deepContacts() << ' '
             << bundles->maxOverlap() << ' '
             << bundles->contactForce() << ' ' << bundles->lubricationForce()
             << endl;

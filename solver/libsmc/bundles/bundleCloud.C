@@ -560,7 +560,7 @@ void Foam::bundleCloud::touch(pointField& x, const scalar dt)
         const scalar worst = contact.separate(x, segments_, m, dt);
         keepBetweenMolds(x);
         project(x);
-        if (worst < 1e-6) break;
+        if (worst < contact.tolerance()) break;
     }
     contact.finish(x, segments_);
 }

@@ -347,6 +347,12 @@ public:
             return contact_.valid() ? contact_->tolerated() : 0;
         }
 
+        //- Pairs overlapping by more than 10 % of 2R beyond their allowance
+        label deepContacts() const
+        {
+            return contact_.valid() ? contact_->deep() : 0;
+        }
+
         scalar contactForce() const
         {
             return contact_.valid() ? contact_->normalForce() : 0;

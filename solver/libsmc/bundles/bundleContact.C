@@ -94,6 +94,17 @@ Foam::bundleContact::closest Foam::bundleContact::between
 }
 
 
+Foam::bundleContact::closest Foam::bundleContact::between
+(
+    const pointField& x,
+    const labelPair& A,
+    const labelPair& B
+)
+{
+    return between(x[A.first()], x[A.second()], x[B.first()], x[B.second()]);
+}
+
+
 Foam::symmTensor Foam::bundleContact::pointMobility
 (
     const labelPair& seg,
@@ -114,9 +125,11 @@ Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
     lubrication_(dict.lookupOrDefault<bool>("lubrication", true)),
     range_(dict.lookupOrDefault<scalar>("lubricationRange", R)),
     minGap_(dict.lookupOrDefault<scalar>("lubricationMinGap", 0.1*R)),
-    sweeps_(dict.lookupOrDefault<label>("contactSweeps", 2)),
+    sweeps_(dict.lookupOrDefault<label>("contactSweeps", 20)),
+    tolerance_(dict.lookupOrDefault<scalar>("contactTolerance", 0.01)),
     contacts_(0),
     tolerated_(0),
+    deep_(0),
     overlap_(0),
     normalForce_(0),
     lubricationForce_(0)
@@ -222,7 +235,10 @@ void Foam::bundleContact::detect
     }
 
     // Each pair once: in the cell holding the lower corner of the overlap
-    // of their boxes
+    // of their boxes. Every rank takes all pairs (as it moves all bundles):
+    // Gauss-Seidel over a dense network is sensitive to the order, and a
+    // share per rank with the moves summed put a 2-rank run 0.44 mm (18 %
+    // of a segment) from the serial one after 50 steps
     DynamicList<labelPair> found(4*n);
     const scalar reach2 = sqr(reach);
     for (label a = 0; a < n; ++a)
@@ -264,10 +280,7 @@ void Foam::bundleContact::detect
                 {
                     continue;               // neighbours in a chain
                 }
-                const scalar d = between
-                (
-                    x[A.first()], x[A.second()], x[B.first()], x[B.second()]
-                ).d;
+                const scalar d = between(x, A, B).d;
                 if (sqr(d) < reach2)
                 {
                     found.append(labelPair(a, b));
@@ -300,10 +313,7 @@ void Foam::bundleContact::lubricate
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const closest c
-        (
-            between(x[A.first()], x[A.second()], x[B.first()], x[B.second()])
-        );
+        const closest c(between(x, A, B));
         const scalar g = c.d - da;
         if (g >= range_) continue;
 
@@ -343,6 +353,7 @@ void Foam::bundleContact::lubricate
 }
 
 
+
 void Foam::bundleContact::setTargets
 (
     const pointField& x,
@@ -359,10 +370,7 @@ void Foam::bundleContact::setTargets
         if (stiffness_ <= 0) continue;
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const closest c
-        (
-            between(x[A.first()], x[A.second()], x[B.first()], x[B.second()])
-        );
+        const closest c(between(x, A, B));
         const scalar delta = 2*R_ - c.d;
         if (delta <= 0) continue;
         const scalar mob =
@@ -387,10 +395,7 @@ Foam::scalar Foam::bundleContact::separate
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const closest c
-        (
-            between(x[A.first()], x[A.second()], x[B.first()], x[B.second()])
-        );
+        const closest c(between(x, A, B));
         const scalar delta = 2*R_ - c.d - target_[p];
         if (delta <= 0) continue;
         worst = max(worst, delta/(2*R_));
@@ -422,10 +427,7 @@ void Foam::bundleContact::tolerate
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const scalar delta = 2*R_ - between
-        (
-            x[A.first()], x[A.second()], x[B.first()], x[B.second()]
-        ).d;
+        const scalar delta = 2*R_ - between(x, A, B).d;
         if (delta > 0)
         {
             allowance_.set(pairs_[p], delta);
@@ -446,21 +448,23 @@ void Foam::bundleContact::finish
     // (a pair out of the candidates has opened by more than the margin)
     HashTable<scalar, labelPair, labelPair::Hash<>> kept(2*allowance_.size() + 1);
     contacts_ = 0;
+    deep_ = 0;
     overlap_ = 0;
     forAll(pairs_, p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const scalar delta = 2*R_ - between
-        (
-            x[A.first()], x[A.second()], x[B.first()], x[B.second()]
-        ).d;
+        const scalar delta = 2*R_ - between(x, A, B).d;
         if (delta > -2e-6*R_)
         {
             ++contacts_;
         }
         const scalar allowed = allowance_.lookup(pairs_[p], 0);
         overlap_ = max(overlap_, (delta - allowed)/(2*R_));
+        if (delta - allowed > 0.2*R_)
+        {
+            ++deep_;
+        }
         if (allowed > 0 && delta > 0)
         {
             kept.set(pairs_[p], min(allowed, delta));

@@ -40,6 +40,9 @@ Description
     between bundles and never creates any: the bundles' total drag on the
     matrix is unchanged by it.
 
+    Parallel: every rank holds all bundles (bundleCloud) and takes all
+    pairs, in the same order: every rank ends with the serial positions.
+
     Pairs: a uniform grid over the segments' bounding boxes (cells of half
     a segment across, the contact reach high), found once per step with a
     margin, O(n) for n segments at the density of a stack; candidates are
@@ -95,6 +98,14 @@ public:
         const point& q1
     );
 
+    //- Closest points of the segments A and B (node labels into x)
+    static closest between
+    (
+        const pointField& x,
+        const labelPair& A,
+        const labelPair& B
+    );
+
 
 private:
 
@@ -112,8 +123,11 @@ private:
         scalar range_;
         scalar minGap_;
 
-        //- Jacobi sweeps per step (normal contact and lengths alternately)
+        //- Gauss-Seidel sweeps per step at most (normal contact and lengths
+        //  alternately), until no overlap is beyond its target by more
+        //  than tolerance_ (relative to 2R)
         label sweeps_;
+        scalar tolerance_;
 
         //- Candidate segment pairs of this step and their target overlaps
         List<labelPair> pairs_;
@@ -123,11 +137,13 @@ private:
         //  population was read
         HashTable<scalar, labelPair, labelPair::Hash<>> allowance_;
 
-        //- Last step: pairs in contact, pairs with an allowance, largest
+        //- Last step: pairs in contact, pairs with an allowance, pairs
+        //  overlapping by more than 10 % of 2R beyond it, the largest
         //  overlap beyond the allowance (relative to 2R), sum of the normal
         //  and of the lubrication forces' magnitudes (N)
         label contacts_;
         label tolerated_;
+        label deep_;
         scalar overlap_;
         scalar normalForce_;
         scalar lubricationForce_;
@@ -186,7 +202,7 @@ public:
             const scalar dt
         );
 
-        //- One Jacobi sweep towards the target overlaps, moving x; adds
+        //- One Gauss-Seidel sweep towards the target overlaps, moving x; adds
         //  the forces (N) when dt > 0; returns the largest overlap beyond
         //  its target relative to 2R
         scalar separate
@@ -206,10 +222,16 @@ public:
             return pairs_.size();
         }
 
-        //- Statistics of the last step
+        //- Sweeps per step at most, and the overlap (relative to 2R) they
+        //  stop at
         label sweeps() const
         {
             return sweeps_;
+        }
+
+        scalar tolerance() const
+        {
+            return tolerance_;
         }
 
         label contacts() const
@@ -228,6 +250,12 @@ public:
             return tolerated_;
         }
 
+        //- Pairs overlapping by more than 10 % of 2R beyond their allowance
+        label deep() const
+        {
+            return deep_;
+        }
+
         scalar normalForce() const
         {
             return normalForce_;
@@ -243,6 +271,7 @@ public:
         {
             contacts_ = 0;
             tolerated_ = 0;
+            deep_ = 0;
             overlap_ = 0;
             normalForce_ = 0;
             lubricationForce_ = 0;

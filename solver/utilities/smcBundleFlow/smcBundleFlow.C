@@ -68,6 +68,7 @@ int main(int argc, char *argv[])
             << bundles.split()[2] << ' ' << bundles.split()[3] << ')'
             << "  contacts " << bundles.contacts()
             << "  tolerated " << bundles.toleratedContacts()
+            << "  deep " << bundles.deepContacts()
             << "  overlap " << bundles.maxOverlap()
             << "  contact force " << bundles.contactForce()
             << "  lubrication force " << bundles.lubricationForce() << endl;
