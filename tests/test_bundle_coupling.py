@@ -141,8 +141,9 @@ def test_post_writes_the_bundle_results(runs):
 def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
     """The tiny strip with the card's whole bundle population (~14 000 bundles, two-way,
     tagged second sheet) as a user runs it: build-case, DIR/Allrun, post. The bundles carry
-    the fiber stress (the orientation-tensor one is off), stay between the molds and keep
-    their lengths; post puts their volume on the cells."""
+    the fiber stress (the orientation-tensor one is off), stay between the molds, keep
+    their lengths and do not interpenetrate more than they started; post puts their volume
+    on the cells."""
     import subprocess
 
     from foamsmc.bundles.results import read_csv
@@ -168,8 +169,13 @@ def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
     h = press["h"][-1]
     z = last.nodes[:, 2]
     assert z.min() >= 0 and z.max() <= h                          # between the molds
-    b = np.loadtxt(d / "postProcessing" / "bundles.dat")
-    assert b[:, 1].max() < 0.01                                  # lengths within 1 %
+    from foamsmc.bundles.results import read_dat
+    b = read_dat(d / "postProcessing" / "bundles.dat")
+    assert b["lengthError"].max() < 0.01                          # lengths within 1 %
+    # contact (on by default): the random stack's overlaps tolerated, none deepened by more
+    # than 10 % of 2R
+    assert b["contacts"].min() > 0.5 * b["toleratedContacts"][0] > 1e5
+    assert b["deepContacts"].max() == 0
     cells = read_table(d / "results" / "bundles_cells.csv")
     volumes = Mesh.from_case(case).volumes() * h / case.geometry.stack_height
     inside = np.sum(cells["fiber_fraction"] * volumes)
