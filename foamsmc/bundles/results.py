@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import re
+
 import numpy as np
 
 from foamsmc.bundles.generation import Bundles, write_vtu
@@ -46,9 +48,15 @@ def written(case_dir: str | Path) -> list[tuple[float, Path]]:
 
 
 def read_dat(path: str | Path) -> dict[str, np.ndarray]:
-    """postProcessing/bundles.dat as columns (SI)."""
+    """postProcessing/bundles.dat as columns (SI), named by its header line (``# t(s)
+    lengthError dragX(N) ...``; a run of an older smcFoam has fewer columns)."""
+    path = Path(path)
+    with path.open() as f:
+        head = f.readline()
+    names = [re.sub(r"\(.*\)$", "", w) for w in head.lstrip("#").split()] \
+        if head.startswith("#") else list(DAT_COLUMNS)
     rows = np.loadtxt(path, comments="#", ndmin=2)
-    return {k: rows[:, i] for i, k in enumerate(DAT_COLUMNS) if i < rows.shape[1]}
+    return {k: rows[:, i] for i, k in enumerate(names) if i < rows.shape[1]}
 
 
 def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) -> list[str]:
@@ -101,9 +109,10 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
         lines.append(f"  bundle length error       {s['lengthError'].max():.1e} (largest)")
         lines.append(f"  CPU seconds               matrix {matrix:.1f}, bundles {bundle:.1f} "
                      f"({bundle / max(matrix, 1e-12):.2f} x the matrix)")
-        if "deepContacts" in s and s["contacts"][-1] > 0:
+        if "contacts" in s and s["contacts"][-1] > 0:
+            deep = (f"at most {s['deepContacts'].max():.0f} pairs beyond it by > 10 % of 2R, "
+                    if "deepContacts" in s else "")
             lines.append(f"  bundle contact            {s['contacts'][-1]:.0f} segment pairs touching "
                          f"at the end, {s['toleratedContacts'][-1]:.0f} of them by an initial "
-                         f"overlap; at most {s['deepContacts'].max():.0f} pairs beyond it by "
-                         f"> 10 % of 2R (largest {s['overlap'].max():.2f} of 2R)")
+                         f"overlap; {deep}the largest beyond it {s['overlap'].max():.2f} of 2R")
     return lines
