@@ -466,7 +466,7 @@ void Foam::bundleCloud::weigh
 void Foam::bundleCloud::react
 (
     const vectorField& uRel,
-    const List<symmTensor>& resistance
+    const List<symmTensor>& R
 )
 {
     const scalarField& V = mesh_.V().field();
@@ -476,7 +476,7 @@ void Foam::bundleCloud::react
     scalarField k(uRel.size(), Zero);
     forAll(uRel, j)
     {
-        drag_[j] = eta_[j]*rest_[j]*(resistance[j] & uRel[j]);
+        drag_[j] = eta_[j]*rest_[j]*(R[j] & uRel[j]);
         power_ += drag_[j] & uRel[j];
         k[j] = eta_[j]*rest_[j]*cPar_;
     }
@@ -501,17 +501,35 @@ void Foam::bundleCloud::react
 }
 
 
-void Foam::bundleCloud::keepBetweenMolds(pointField& x) const
+Foam::Pair<Foam::scalar> Foam::bundleCloud::moldRange() const
 {
     // Between the molds (flat, the mesh's z range), a bundle radius away
     const boundBox bb(mesh_.points(), true);
     const scalar R = dict_.lookupOrDefault<scalar>("bundleRadius", 0);
-    const scalar zLo = min(bb.min().z() + R, bb.centre().z());
-    const scalar zHi = max(bb.max().z() - R, bb.centre().z());
+    return Pair<scalar>
+    (
+        min(bb.min().z() + R, bb.centre().z()),
+        max(bb.max().z() - R, bb.centre().z())
+    );
+}
+
+
+void Foam::bundleCloud::keepBetweenMolds
+(
+    pointField& x,
+    const Pair<scalar>& z
+) const
+{
     for (point& p : x)
     {
-        p.z() = min(max(p.z(), zLo), zHi);
+        p.z() = min(max(p.z(), z.first()), z.second());
     }
+}
+
+
+Foam::symmTensor Foam::bundleCloud::resistance(const vector& p) const
+{
+    return cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p));
 }
 
 
@@ -526,10 +544,9 @@ Foam::List<Foam::symmTensor> Foam::bundleCloud::nodeMobility
     forAll(segments_, j)
     {
         const label a = segments_[j].first(), b = segments_[j].second();
-        const vector p(normalised(x[b] - x[a]));
         const symmTensor z
         (
-            0.5*eta_[j]*rest_[j]*(cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p)))
+            0.5*eta_[j]*rest_[j]*resistance(normalised(x[b] - x[a]))
         );
         Z[a] += z;
         Z[b] += z;
@@ -547,7 +564,12 @@ Foam::List<Foam::symmTensor> Foam::bundleCloud::nodeMobility
 }
 
 
-void Foam::bundleCloud::touch(pointField& x, const scalar dt)
+void Foam::bundleCloud::touch
+(
+    pointField& x,
+    const scalar dt,
+    const Pair<scalar>& molds
+)
 {
     bundleContact& contact = contact_();
     contact.clearStatistics();
@@ -558,7 +580,7 @@ void Foam::bundleCloud::touch(pointField& x, const scalar dt)
     for (label sweep = 0; sweep < contact.sweeps(); ++sweep)
     {
         const scalar worst = contact.separate(x, segments_, m, dt);
-        keepBetweenMolds(x);
+        keepBetweenMolds(x, molds);
         project(x);
         if (worst < contact.tolerance()) break;
     }
@@ -768,7 +790,8 @@ void Foam::bundleCloud::move
     const vectorField vh(sample(fits, xh));
     split_[0] += timer.cpuTimeIncrement();
     pointField x(x_ + dt*vh);
-    keepBetweenMolds(x);
+    const Pair<scalar> molds(moldRange());
+    keepBetweenMolds(x, molds);
     project(x);
     split_[1] += timer.cpuTimeIncrement();
 
@@ -783,7 +806,7 @@ void Foam::bundleCloud::move
     split_[3] += timer.cpuTimeIncrement();
     if (contact_.valid())
     {
-        touch(x, dt);
+        touch(x, dt, molds);
     }
     split_[2] += timer.cpuTimeIncrement();
 
@@ -792,16 +815,15 @@ void Foam::bundleCloud::move
     // itself) against its own (contact included); with it the reaction on
     // the matrix
     vectorField uRel(segments_.size());
-    List<symmTensor> resistance(segments_.size());
+    List<symmTensor> R(segments_.size());
     forAll(segments_, s)
     {
         const label a = segments_[s].first(), b = segments_[s].second();
         const vector vs(0.5*(x[a] + x[b] - x_[a] - x_[b])/dt);
         uRel[s] = 0.5*(vh[a] + vh[b]) - vs;
-        const vector p(normalised(x[b] - x[a]));
-        resistance[s] = cPar_*sqr(p) + cPerp_*(symmTensor::I - sqr(p));
+        R[s] = resistance(normalised(x[b] - x[a]));
     }
-    react(uRel, resistance);
+    react(uRel, R);
     split_[3] += timer.cpuTimeIncrement();
 
     x_.transfer(x);

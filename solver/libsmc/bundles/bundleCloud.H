@@ -249,12 +249,19 @@ class bundleCloud
         void react
         (
             const vectorField& uRel,
-            const List<symmTensor>& resistance
+            const List<symmTensor>& R
         );
 
-        //- Keep the nodes between the molds (the mesh's z range), a
-        //  bundle radius away
-        void keepBetweenMolds(pointField& x) const;
+        //- Where the nodes may be in z: between the molds (the mesh's z
+        //  range), a bundle radius away
+        Pair<scalar> moldRange() const;
+
+        //- Keep the nodes within the z range of moldRange()
+        void keepBetweenMolds(pointField& x, const Pair<scalar>& z) const;
+
+        //- Drag resistance of a segment along p per viscosity and length:
+        //  cPar p p + cPerp (I - p p)
+        symmTensor resistance(const vector& p) const;
 
         //- Mobility of each node against the matrix (m/(N s)): the
         //  inverse of half the drag resistance of its segments at x
@@ -262,7 +269,12 @@ class bundleCloud
 
         //- Contact over the step from x_ to x: lubrication, then the
         //  normal penalty alternating with the lengths
-        void touch(pointField& x, const scalar dt);
+        void touch
+        (
+            pointField& x,
+            const scalar dt,
+            const Pair<scalar>& molds
+        );
 
 
 public:

@@ -23,6 +23,23 @@ namespace
                 N[c] - 1
             );
         }
+
+        //- f(i, j, k, cell) for the cells from first to last
+        template<class Visit>
+        void each
+        (
+            const Foam::Vector<Foam::label>& first,
+            const Foam::Vector<Foam::label>& last,
+            const Visit& f
+        ) const
+        {
+            for (Foam::label k = first.z(); k <= last.z(); ++k)
+            for (Foam::label j = first.y(); j <= last.y(); ++j)
+            for (Foam::label i = first.x(); i <= last.x(); ++i)
+            {
+                f(i, j, k, i + N.x()*(j + N.y()*k));
+            }
+        }
     };
 }
 
@@ -113,6 +130,23 @@ Foam::symmTensor Foam::bundleContact::pointMobility
 )
 {
     return sqr(1 - s)*m[seg.first()] + sqr(s)*m[seg.second()];
+}
+
+
+void Foam::bundleContact::push
+(
+    pointField& x,
+    const labelPair& A,
+    const labelPair& B,
+    const closest& c,
+    const List<symmTensor>& m,
+    const vector& J
+)
+{
+    x[A.first()] += (1 - c.s)*(m[A.first()] & J);
+    x[A.second()] += c.s*(m[A.second()] & J);
+    x[B.first()] -= (1 - c.t)*(m[B.first()] & J);
+    x[B.second()] -= c.t*(m[B.second()] & J);
 }
 
 
@@ -211,12 +245,11 @@ void Foam::bundleContact::detect
             first[j][c] = cells.index(lo[j], c);
             last[j][c] = cells.index(hi[j], c);
         }
-        for (label k = first[j].z(); k <= last[j].z(); ++k)
-        for (label jj = first[j].y(); jj <= last[j].y(); ++jj)
-        for (label i = first[j].x(); i <= last[j].x(); ++i)
-        {
-            ++count[i + N.x()*(jj + N.y()*k) + 1];
-        }
+        cells.each
+        (
+            first[j], last[j],
+            [&](label, label, label, label cell) { ++count[cell + 1]; }
+        );
     }
     for (label c = 1; c < count.size(); ++c)
     {
@@ -226,12 +259,11 @@ void Foam::bundleContact::detect
     labelList next(count);
     for (label j = 0; j < n; ++j)
     {
-        for (label k = first[j].z(); k <= last[j].z(); ++k)
-        for (label jj = first[j].y(); jj <= last[j].y(); ++jj)
-        for (label i = first[j].x(); i <= last[j].x(); ++i)
-        {
-            members[next[i + N.x()*(jj + N.y()*k)]++] = j;
-        }
+        cells.each
+        (
+            first[j], last[j],
+            [&](label, label, label, label cell) { members[next[cell]++] = j; }
+        );
     }
 
     // Each pair once: in the cell holding the lower corner of the overlap
@@ -244,11 +276,8 @@ void Foam::bundleContact::detect
     for (label a = 0; a < n; ++a)
     {
         const labelPair& A = segments[a];
-        for (label k = first[a].z(); k <= last[a].z(); ++k)
-        for (label jj = first[a].y(); jj <= last[a].y(); ++jj)
-        for (label i = first[a].x(); i <= last[a].x(); ++i)
+        auto candidates = [&](label i, label jj, label k, label cell)
         {
-            const label cell = i + N.x()*(jj + N.y()*k);
             for (label e = count[cell]; e < count[cell + 1]; ++e)
             {
                 const label b = members[e];
@@ -280,13 +309,13 @@ void Foam::bundleContact::detect
                 {
                     continue;               // neighbours in a chain
                 }
-                const scalar d = between(x, A, B).d;
-                if (sqr(d) < reach2)
+                if (sqr(between(x, A, B).d) < reach2)
                 {
                     found.append(labelPair(a, b));
                 }
             }
-        }
+        };
+        cells.each(first[a], last[a], candidates);
     }
     pairs_.transfer(found);
     target_.setSize(pairs_.size());
@@ -345,13 +374,9 @@ void Foam::bundleContact::lubricate
         const symmTensor M(pointMobility(A, c.s, m) + pointMobility(B, c.t, m));
         const vector J(-c0*dt*(inv(symmTensor::I + c0*M) & w));
         lubricationForce_ += mag(J)/dt;
-        x[A.first()] += (1 - c.s)*(m[A.first()] & J);
-        x[A.second()] += c.s*(m[A.second()] & J);
-        x[B.first()] -= (1 - c.t)*(m[B.first()] & J);
-        x[B.second()] -= c.t*(m[B.second()] & J);
+        push(x, A, B, c, m, J);
     }
 }
-
 
 
 void Foam::bundleContact::setTargets
@@ -403,10 +428,7 @@ Foam::scalar Foam::bundleContact::separate
             delta
            /(c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n);
         const vector J(lambda*c.n);
-        x[A.first()] += (1 - c.s)*(m[A.first()] & J);
-        x[A.second()] += c.s*(m[A.second()] & J);
-        x[B.first()] -= (1 - c.t)*(m[B.first()] & J);
-        x[B.second()] -= c.t*(m[B.second()] & J);
+        push(x, A, B, c, m, J);
         if (dt > 0)
         {
             normalForce_ += lambda/dt;

@@ -151,6 +151,18 @@ private:
 
     // Private Member Functions
 
+        //- Apply the impulse J (N s) at the closest points c of the
+        //  segments A (+J) and B (-J), shared by their nodes as 1 - s, s
+        static void push
+        (
+            pointField& x,
+            const labelPair& A,
+            const labelPair& B,
+            const closest& c,
+            const List<symmTensor>& m,
+            const vector& J
+        );
+
         //- Mobility of the point s of a segment (m/(N s))
         static symmTensor pointMobility
         (
