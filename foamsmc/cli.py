@@ -131,8 +131,11 @@ def cmd_post(a) -> None:
     from foamsmc.foam.post import post_case
     out = post_case(a.dir, oned=not a.no_oned)
     print((out / "summary.txt").read_text().rstrip())
+    extra = [f for f in ("orientation.png", "gap.csv", "gap.png", "bundles_top.png")
+             if (out / f).is_file()]
     print(f"wrote {out}/timeseries.csv, results.png"
-          + (", results_vs_oned.png, oned/" if not a.no_oned else "") + ", summary.txt")
+          + (", results_vs_oned.png, oned/" if not a.no_oned else "")
+          + "".join(", " + f for f in extra) + ", summary.txt")
 
 
 def cmd_export(a) -> None:

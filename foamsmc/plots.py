@@ -174,3 +174,50 @@ def profiles_figure(profiles, result):
     ax[0, 0].legend(fontsize=7)
     fig.suptitle(f"{result.case.name}: profiles along the flow", fontsize=10)
     return fig
+
+
+def gap_figure(profiles, history, t_switch: float | None, title: str = ""):
+    """Where the 3D flow departs from plug flow (foamsmc.foam.gap): for each station, U_x over
+    its SMC mean (1 everywhere in plug flow) and the temperature through the gap at a few
+    times (rows 1-2), and over time the shear measure (max - min U_x)/mean at every station
+    (row 3).  ``profiles``: {station: [gap.Profile]}, ``history``: gap.history's columns."""
+    names = list(profiles)
+    t0 = t_switch or 0.0
+    fig = plt.figure(figsize=(2.1 * max(len(names), 4) + 1, 9), layout="constrained")
+    grid = fig.add_gridspec(3, len(names))
+    colors = plt.cm.viridis(np.linspace(0, 0.9, max(len(p) for p in profiles.values())))
+    for j, name in enumerate(names):
+        au = fig.add_subplot(grid[0, j])
+        aT = fig.add_subplot(grid[1, j], sharey=au)
+        for k, pr in enumerate(profiles[name]):
+            if not pr.covered:
+                continue
+            m = pr.departure()
+            zeta = pr.z / pr.gap
+            lab = f"{pr.time - t0:+.1f} s"
+            if np.isfinite(m["shear"]):
+                au.plot(pr.u / m["u_mean"], zeta, ".-", color=colors[k], ms=3, label=lab)
+            aT.plot(units.to(pr.T, "degC"), zeta, ".-", color=colors[k], ms=3, label=lab)
+        au.axvline(1.0, color="k", lw=0.8, ls=":")
+        au.set(title=f"{name} (x = {units.to(profiles[name][0].x, 'mm'):.0f} mm)",
+               xlabel="U_x / SMC mean")
+        aT.set(xlabel="T (°C)")
+        for a in (au, aT):
+            a.grid(True, alpha=0.3)
+        if j == 0:
+            au.set_ylabel("z / gap (bottom mold 0)")
+            aT.set_ylabel("z / gap")
+            au.legend(fontsize=7, title="t_rel", title_fontsize=7)
+    ah = fig.add_subplot(grid[2, :])
+    t = history["t"] - t0
+    for j, name in enumerate(names):
+        ah.plot(t, history[f"shear_{name}"], ".-", ms=3, label=name)
+    ah.set(xlabel="time after the switch to force control (s)" if t_switch is not None
+           else "time after first contact (s)",
+           ylabel="(max − min U_x) / mean", title="through-thickness shear (0 in plug flow)")
+    ah.set_ylim(bottom=0)
+    ah.grid(True, alpha=0.3)
+    ah.legend(fontsize=7, ncol=len(names))
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig

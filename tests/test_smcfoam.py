@@ -326,3 +326,45 @@ def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
 
     assert main(["export", str(d), "--time", "7"]) == 2             # no such write time
     assert main(["export", str(tmp_path)]) == 2                     # not a case folder
+
+
+def navier_slip_profile(zeta, beta):
+    """Newtonian squeeze flow between plates with linear mold friction tau = lambda u_s
+    (lubrication): U_x / u_mean = [1.5 (1 - 4 zeta^2) + beta] / (1 + beta), zeta = z/h - 1/2,
+    beta = 6 eta / (lambda h) (beta -> 0: no slip, the parabola; beta -> inf: plug flow)."""
+    return (1.5 * (1 - 4 * np.asarray(zeta) ** 2) + beta) / (1 + beta)
+
+
+def test_through_gap_profile_of_the_navier_slip_squeeze(tmp_path):
+    """foamsmc.foam.gap on the squeeze with linear friction, beta = 6 eta/(lambda h) = 1 (half
+    of the flow by slip, half by shear): U_x(z) of the columns under the stack against the
+    exact lubrication profile, the mean velocity against mass conservation
+    (-hdot x / h), and the plug-flow departure measures (shear, z_peak, eta_ratio, dT)."""
+    from foamsmc.foam import gap
+
+    h0 = 4.5e-3
+    eta_ = eta(tiny())
+    lam = 6 * eta_ / h0                                  # beta = 1 at the start
+    case = tiny(*NO_FIBERS, "material.friction.m=1", f"material.friction.lambda={lam} Pa s/m",
+                "numerics.foam.cells_z=12", "output.max_time=10 ms",
+                "numerics.foam.write_interval=5 ms")
+    d = build_case(case, tmp_path / "slip")
+    run_case(d, progress=False)
+    p = press(d)
+    worst = worst_mean = 0.0
+    for x in (0.03, 0.06, 0.09):
+        prof = gap.profiles(d, {"x": x}, [0.01])["x"][0]
+        hdot = np.interp(prof.time, p["t"], p["hdot"])
+        beta = 6 * eta_ / (lam * prof.gap)
+        exact = navier_slip_profile(prof.z / prof.gap - 0.5, beta)
+        m = prof.departure()
+        worst = max(worst, np.abs(prof.u / m["u_mean"] - exact).max())
+        worst_mean = max(worst_mean, abs(m["u_mean"] / (-hdot * prof.x / prof.gap) - 1))
+        assert m["shear"] == pytest.approx(exact.max() - exact.min(), abs=0.03)
+        assert 0.4 < m["z_peak"] < 0.6 and m["eta_ratio"] < 1 + 1e-6   # eta uniform (alpha1 = 0)
+        assert m["dT"] > 10.0             # the stack was pre-heated from below, the top is not
+    print(f"\nNavier-slip squeeze through the gap (12 cells): profile error {worst:.2e} of the "
+          f"mean, mean velocity {worst_mean:.2e}, shear {m['shear']:.3f} vs exact "
+          f"{exact.max() - exact.min():.3f}")
+    assert worst < 0.03
+    assert worst_mean < 0.01

@@ -108,3 +108,28 @@ def test_compacting_squeeze_against_the_exact_ode(tmp_path):
     assert exact[0] < 0.3 * incompressible                # the compaction matters here
     assert np.abs(err).max() < 0.035
     assert mass < 1e-4          # 5.7e-4 with the phase fraction once per step
+
+
+def test_temperature_stays_between_the_initial_and_the_mold_temperature(tmp_path):
+    """The energy equation has no source (no viscous heating, no compression work): T must stay
+    between the coldest initial temperature and the mold's (maximum principle) while the card's
+    SMC compacts, flows and heats for 0.5 s (Cross-WLF, fibers). With linearUpwind for
+    div(rhoCpPhi,T) the compaction's vertical flow through the steep pre-heated profile
+    undershot to 22.3 degC here (to 15 degC in the 25 % trial); vanLeer is bounded."""
+    from foamsmc.foam.fields import read_cells, write_times
+
+    case = load_case(CASE, ["output.max_time=0.5 s", "numerics.foam.write_interval=0.1 s"])
+    d = build_case(case, tmp_path / "heated")
+    run_case(d, progress=False)
+    T0, TM = case.process.initial_temperature, case.process.mold_temperature
+    times = write_times(d, ("T", "alpha.smc"))
+    lo = hi = None
+    for t in times:
+        c = read_cells(d, ("T", "alpha.smc"), t)
+        T = c.fields["T"][c.fields["alpha.smc"] > 0.5]
+        lo = T.min() if lo is None else min(lo, T.min())
+        hi = T.max() if hi is None else max(hi, T.max())
+    print(f"\nT in the SMC over {times[0]}..{times[-1]} s: {lo - 273.15:.3f} .. "
+          f"{hi - 273.15:.3f} degC (initial {T0 - 273.15:g}, mold {TM - 273.15:g})")
+    assert len(times) >= 5 and hi - lo > 30.0          # it did heat
+    assert lo >= T0 - 1e-3 and hi <= TM + 1e-3

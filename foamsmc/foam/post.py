@@ -19,6 +19,7 @@ import numpy as np
 
 from foamsmc import units
 from foamsmc.errors import InputError
+from foamsmc.foam.fields import read_internal_field  # noqa: F401  (used by the tests, build)
 
 #: Columns press.dat must have (besides p_<sensor>).
 REQUIRED = ("t", "h", "hdot", "F", "mode", "smcMass", "smcOut")
@@ -119,30 +120,6 @@ def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: fr[k] for k in keys}
 
 
-def read_internal_field(path: str | Path) -> np.ndarray:
-    """internalField of an ASCII OpenFOAM field file: (N,) scalars, (N, 3) vectors or (N, 6)
-    symmTensors (xx xy xz yy yz zz); a uniform value as a 0-d, (3,) or (6,) array."""
-    path = Path(path)
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
-    if m:
-        return np.array(m.group(1).strip("() \n").split(), dtype=float).squeeze()
-    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(", text)
-    if not m:
-        raise InputError("no ASCII internalField", file=str(path))
-    n, depth, start = int(m.group(2)), 1, m.end()
-    for par in re.finditer(r"[()]", text[start:]):
-        depth += 1 if par.group() == "(" else -1
-        if depth == 0:
-            break
-    body = text[start:start + par.start()]
-    vals = np.array(re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", body), dtype=float)
-    width = {"scalar": 1, "vector": 3, "symmTensor": 6}.get(m.group(1))
-    if width is None or vals.size != n * width:
-        raise InputError(f"expected {n} {m.group(1)} values, read {vals.size}", file=str(path))
-    return vals if width == 1 else vals.reshape(n, width)
-
-
 def vent_loss(data: dict[str, np.ndarray]) -> float:
     """SMC mass through the vent at the end relative to the initial mass in the domain."""
     return float(data["smcOut"][-1] / data["smcMass"][0])
@@ -180,6 +157,31 @@ def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
     return "\n".join(lines)
 
 
+def write_gap(case_dir: Path, case, t_switch: float | None, out: Path) -> None:
+    """results/gap.csv and gap.png: the plug-flow departure (foamsmc.foam.gap) under each
+    sensor at every write time, and its profiles at the case's profile times (t_rel)."""
+    from foamsmc import plots
+    from foamsmc.foam import gap
+    from foamsmc.oned import output
+
+    stations = {name: s.x for name, s in case.geometry.sensors.items()}
+    hist = gap.history(case_dir, stations)
+    t0 = t_switch if t_switch is not None else 0.0
+    fr = {"t": hist["t"], "t_rel": hist["t"] - t0 if t_switch is not None
+          else np.full_like(hist["t"], np.nan)}
+    for name in stations:                    # engineers' units at the edge
+        fr[f"u_mean_{name}"] = units.to(hist[f"u_mean_{name}"], "mm/s")
+        for key in ("shear", "z_peak", "dT", "eta_ratio"):
+            fr[f"{key}_{name}"] = hist[f"{key}_{name}"]
+    output.write_csv(out / "gap.csv", *output.timeseries_rows(fr))
+    times = [t0 + w for w in case.output.profile_times]
+    times = [t for t in times if hist["t"][0] - 0.05 <= t <= hist["t"][-1] + 0.05] \
+        or list(np.linspace(hist["t"][0], hist["t"][-1], 4))
+    plots.save(plots.gap_figure(gap.profiles(case_dir, stations, times), hist, t_switch,
+                                f"{case.name} (smcFoam): through the gap, against plug flow"),
+               out / "gap.png")
+
+
 def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     """Write DIR/results/ from DIR/postProcessing/press.dat; returns the results folder.
 
@@ -206,13 +208,15 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
         shown.setdefault(k, np.full_like(fr["t"], np.nan))
     runs = [(f"{case.name} (smcFoam)", shown)]
     plots.save(plots.results_figure(runs, case), out / "results.png")
-    from foamsmc.foam.export import centroids, read_orientation, write_times
+    from foamsmc.foam import gap
+    from foamsmc.foam.fields import read_cells, write_times
     if write_times(d):                             # the last write time's orientation field
-        mesh = read_orientation(d)
-        t = mesh.field_data["time"][0]
+        cells = read_cells(d, ("A", "alpha.smc"))
         plots.save(plots.orientation_field_figure(
-            centroids(mesh), mesh.cell_data["A"][0], mesh.cell_data["alpha.smc"][0],
-            f"{case.name} (smcFoam) at t = {t:g} s"), out / "orientation.png")
+            cells.centroids, cells.fields["A"], np.clip(cells.fields["alpha.smc"], 0, 1),
+            f"{case.name} (smcFoam) at t = {cells.time:g} s"), out / "orientation.png")
+    if case.geometry.sensors and write_times(d, gap.FIELDS):
+        write_gap(d, case, switch_time(data), out)
     if oned:
         from foamsmc.oned import run
         result = run(case, progress=False)

@@ -1,0 +1,114 @@
+"""The cell fields of an smcFoam run at its write times on the moved mesh, SI units: one
+place for export, post and the gap profiles. The mesh comes from VTK's OpenFOAM reader
+(pyvista), the values from the ASCII field files themselves (VTK reads setFields' integer
+lists in 0/ as zeros)."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from foamsmc.errors import InputError
+
+#: OpenFOAM writes a symmTensor xx, xy, xz, yy, yz, zz.
+_SYMM = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+_VTK_HEXAHEDRON = 12
+
+
+@dataclass
+class Cells:
+    """The hexahedral cells of a case at one write time."""
+    time: float                     #: s
+    points: np.ndarray              #: (m, 3) mesh points, m
+    hexes: np.ndarray               #: (n, 8) point indices of each cell
+    fields: dict[str, np.ndarray]   #: name -> (n,), (n, 3) or (n, 3, 3) cell values, SI
+
+    @property
+    def centroids(self) -> np.ndarray:
+        """(n, 3) the mean of each hexahedron's vertices, m."""
+        return self.points[self.hexes].mean(axis=1)
+
+
+def read_internal_field(path: str | Path, cells: int | None = None) -> np.ndarray:
+    """internalField of an ASCII OpenFOAM field file: (N,) scalars, (N, 3) vectors or (N, 6)
+    symmTensors (xx xy xz yy yz zz); a uniform value as a 0-d, (3,) or (6,) array, or
+    repeated for each of ``cells`` cells if given."""
+    path = Path(path)
+    text = path.read_text()
+    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
+    if m:
+        v = np.array(m.group(1).strip("() \n").split(), dtype=float).squeeze()
+        return v if cells is None else np.tile(v, (cells,) + (1,) * v.ndim)
+    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(", text)
+    if not m:
+        raise InputError("no ASCII internalField", file=str(path))
+    n, depth, start = int(m.group(2)), 1, m.end()
+    for par in re.finditer(r"[()]", text[start:]):
+        depth += 1 if par.group() == "(" else -1
+        if depth == 0:
+            break
+    body = text[start:start + par.start()]
+    vals = np.array(re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", body), dtype=float)
+    width = {"scalar": 1, "vector": 3, "symmTensor": 6}.get(m.group(1))
+    if width is None or vals.size != n * width:
+        raise InputError(f"expected {n} {m.group(1)} values, read {vals.size}", file=str(path))
+    return vals if width == 1 else vals.reshape(n, width)
+
+
+def write_times(case_dir: str | Path, names=("A", "alpha.smc")) -> list[str]:
+    """The time folders of a meshed case that hold all the fields ``names``, by time."""
+    from foamsmc.foam.run import time_folders
+
+    case_dir = Path(case_dir)
+    if not (case_dir / "constant" / "polyMesh" / "owner").is_file():
+        return []
+    return [p.name for p in time_folders(case_dir) if all((p / n).is_file() for n in names)]
+
+
+def read_cells(case_dir: str | Path, names, time: str | None = None) -> Cells:
+    """The fields ``names`` of ``case_dir`` at the write time ``time`` (default: the latest
+    with all of them). symmTensors come back as (n, 3, 3)."""
+    import pyvista as pv
+
+    d = Path(case_dir)
+    if not (d / "case.yaml").is_file():
+        raise InputError("not an smcFoam case folder of foamsmc build-case (no case.yaml)",
+                         file=str(d))
+    times = write_times(d, names)
+    if not times:
+        raise InputError(f"no mesh or no write time with the fields {', '.join(names)}: run "
+                         "the case first (foamsmc run)", file=str(d))
+    if time is None:
+        time = times[-1]
+    elif time not in times:
+        raise InputError(f"no write time {time!r} with {', '.join(names)}; the case has "
+                         f"{', '.join(times)}", file=str(d))
+    foam = d / "case.foam"
+    foam.touch(exist_ok=True)
+    reader = pv.OpenFOAMReader(str(foam))
+    reader.skip_zero_time = False          # VTK skips 0/ by default: the initial fields
+    reader.set_active_time_value(float(time))
+    reader.cell_to_point_creation = False
+    reader.disable_all_patch_arrays()
+    reader.enable_patch_array("internalMesh")
+    reader.disable_all_cell_arrays()       # the mesh only: values from the files below
+    grid = reader.read()["internalMesh"]
+    if not np.all(grid.celltypes == _VTK_HEXAHEDRON):
+        raise InputError("smcFoam cases are hexahedral meshes (blockMesh) only", file=str(d))
+    n = grid.n_cells
+    fields = {}
+    for name in names:
+        v = read_internal_field(d / time / name, n)
+        if len(v) != n:
+            raise InputError(f"{len(v)} values for {n} cells", file=str(d / time / name))
+        if v.ndim == 2 and v.shape[1] == 6:
+            t = np.empty((n, 3, 3))
+            for c, (i, j) in enumerate(_SYMM):
+                t[:, i, j] = t[:, j, i] = v[:, c]
+            v = t
+        fields[name] = v
+    return Cells(float(time), np.asarray(grid.points, dtype=float),
+                 np.asarray(grid.cells_dict[_VTK_HEXAHEDRON]), fields)
