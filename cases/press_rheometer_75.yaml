@@ -43,7 +43,7 @@ numerics:
     cells_z: 6
     max_delta_t: 5 ms
     processors: 2
-    end_after_switch: 1 s # the tool is full about 0.9 s after the switch
+    end_after_switch: 2 s # the 1D model fills the tool 0.88 s after the switch
 
 output:
   end_after_switch: 8 s

@@ -61,31 +61,33 @@ def test_full_mold_compaction_follows_the_eos(tmp_path):
 
 
 def compacting_squeeze(case, t_out: np.ndarray) -> np.ndarray:
-    """Press force (N) of the uniformly compacting frictionless strip (module docstring)."""
-    g, eos = case.geometry, case.material.eos
+    """Press force (N) of the uniformly compacting frictionless strip (module docstring), with
+    the fiber stress if the card has one: sigma_xx = -p + V_xxxx D_xx + V_xxzz D_zz = 0 and
+    the mold pressure p - V_zzxx D_xx - V_zzzz D_zz (physics notes 1.4), A of 6.1 at the
+    stretch a = X/X0 (closure-free)."""
+    g, eos, fibers = case.geometry, case.material.eos, case.material.fibers
     eta = case.material.viscosity.D1 / 2
+    eta2 = fibers.eta2_ratio * eta if fibers.volume_fraction > 1e-6 else 0.0
     hdot = case.press.profile[0][1]                      # velocity control throughout
-    h0 = g.stack_height
+    h0, X0 = g.stack_height, g.stack_length
 
     def state(t, y):
         E, X = y
-        h = h0 + hdot * t
-        Dzz = hdot / h
+        Dzz = hdot / (h0 + hdot * t)
         p = float(eos.pressure_of_strain(E)) if E < 0 else 0.0
-        return p, Dzz, 0.75 * p / eta + Dzz / 2
+        a = X / X0
+        Axx, Axxxx = a / (a + 1), a * (2 * a + 1) / (2 * (a + 1) ** 2)
+        Dxx = (p + 2 * eta * Dzz / 3) / (4 * eta / 3 + eta2 * (Axxxx - Axx / 3))
+        mold = p + (2 * eta / 3 + eta2 * Axx / 3) * Dxx - 4 * eta * Dzz / 3
+        return Dzz, Dxx, mold
 
     def rhs(t, y):
-        _, Dzz, Dxx = state(t, y)
+        Dzz, Dxx, _ = state(t, y)
         return [Dxx + Dzz, Dxx * y[1]]
 
-    sol = solve_ivp(rhs, (0, t_out.max()), [0.0, g.stack_length], dense_output=True,
+    sol = solve_ivp(rhs, (0, t_out.max()), [0.0, X0], dense_output=True,
                     rtol=1e-10, atol=1e-14, max_step=1e-4)
-    F = []
-    for t in t_out:
-        y = sol.sol(t)
-        p, Dzz, Dxx = state(t, y)
-        F.append(g.tool_width * y[1] * (p - 2 * eta * (2 * Dzz - Dxx) / 3))
-    return np.array(F)
+    return np.array([g.tool_width * sol.sol(t)[1] * state(t, sol.sol(t))[2] for t in t_out])
 
 
 def test_compacting_squeeze_against_the_exact_ode(tmp_path):
@@ -108,6 +110,27 @@ def test_compacting_squeeze_against_the_exact_ode(tmp_path):
     assert exact[0] < 0.3 * incompressible                # the compaction matters here
     assert np.abs(err).max() < 0.035
     assert mass < 1e-4          # 5.7e-4 with the phase fraction once per step
+
+
+def test_compacting_squeeze_with_the_fiber_stress(tmp_path):
+    """The same with the card's fibers (eta2/eta ~ 2490): the fibers resist the spreading, so
+    the charge compacts rather than flows, and half the force is the fiber stress. Within 3 %
+    of the ODE after 5 ms, 0.5 % at the end (50 ms). With U's relaxation (0.7) applied to the
+    fiber stress's stabilisation as well, the outer iterations stopped 12 % low at the end."""
+    case, p = run(tmp_path / "fibers", "material.friction.lambda=0 Pa s/m",
+                  "material.fibers.volume_fraction=0.23")
+    t = p["t"]
+    exact = compacting_squeeze(case, t)
+    err = p["F"] / exact - 1
+    paste = compacting_squeeze(load_case(CASE, [*PASTE, "material.friction.lambda=0 Pa s/m"]), t)
+    print(f"\ncompacting squeeze with fibers: force {p['F'][-1]:.0f} N against the ODE's "
+          f"{exact[-1]:.0f} N (paste alone {paste[-1]:.0f} N); error {err[-1]:+.2e} at the end, "
+          f"max {np.abs(err[t > 5e-3]).max():.2e} after 5 ms, {np.abs(err[1:]).max():.2e} after "
+          f"the first step")
+    assert case.material.fibers.eta2_ratio > 2000 and exact[-1] > 1.5 * paste[-1]
+    assert np.abs(err[t > 5e-3]).max() < 0.03
+    assert abs(err[-1]) < 0.005
+    assert np.abs(err[1:]).max() < 0.05
 
 
 def test_temperature_stays_between_the_initial_and_the_mold_temperature(tmp_path):

@@ -23,6 +23,23 @@
         UEqn -= fvc::div(mu*dev2(Foam::T(tgradU())));
     }
 
+    // The compacting SMC relaxes U on the paste's part of the matrix alone
+    // (its diagonal and across-gap coupling before the fiber terms). The
+    // implicit half of the fiber stress's both-sides diffusion, ~1e3 times
+    // the paste's coefficients, already damps every outer iteration; relaxed
+    // on top of it (factor 0.7) the plug modes moved so little per iteration
+    // that the force test stopped far from convergence: the frictionless
+    // compacting strip with the card's fibers 12 % below its exact force
+    // (0.9 % after 200 iterations), the 75 % trial's sensors 22-54 bar RMS
+    // off the 1D model (P1-P7 8-11 bar with the fiber part unrelaxed). The
+    // incompressible SMC needs it relaxed (6.2 with fibers diverged).
+    const bool relaxFibers = compaction.incompressible();
+    const scalarField Dpaste(relaxFibers ? scalarField() : UEqn.diag());
+    const scalarField gapPaste
+    (
+        relaxFibers ? scalarField() : gapCoupling(UEqn)()
+    );
+
     // Fiber stress, explicit (it is ~2500 times the paste's viscous stress).
     // Its isotropic part -eta2 (A:D)/3 I is left to the pressure: the SMC is
     // incompressible, so p here is p + eta2 (A:D)/3 of physics notes 1.4 and
@@ -86,10 +103,10 @@
         {
             const scalar factor = mesh.equationRelaxationFactor(name);
             scalarField& D = UEqn.diag();
-            scalarField Drelax(D);
+            scalarField Drelax(relaxFibers ? D : Dpaste);
             if (relaxation == "gap")
             {
-                Drelax -= gapCoupling(UEqn);
+                Drelax -= relaxFibers ? gapCoupling(UEqn)() : gapPaste;
                 Drelax = max(Drelax, 0.0);
             }
 
