@@ -122,6 +122,27 @@ def test_press_rheometer_75_switches_fills_and_reaches_nominal_pressure(pr75):
     assert r.mass_error < 1e-6
 
 
+def test_press_rheometer_75_with_the_thickness_averaged_viscosity():
+    """viscosity_average: viscosity (the mean of eta0(T(z)), ~5 times eta0 of the mean T in the
+    cold core): the stiffer charge overshoots F_max within the step that reaches it and, after
+    the switch, may push back harder than F_max with the mold standing. The model used to stop
+    there (Newton failing on the millisecond step cut to land on F_max; then the secant stuck
+    at a closing speed of 1e-99 m/s); now the overshooting step is the switch, the press holds
+    the gap for a period where no speed gives F_max, and the trial ends at nominal pressure."""
+    r = run(case("numerics.oned.viscosity_average=viscosity"), progress=False)
+    F_max = r.case.press.max_force
+    assert r.t_switch is not None and r.t_fill is not None and r.t_fill > r.t_switch
+    t, F = r.series("t"), r.series("F")
+    after = t > r.t_switch
+    assert np.all(np.abs(F[after] / F_max - 1) < 0.05)        # within the periods' spread
+    p_nom = F_max / (r.case.geometry.tool_length * r.case.geometry.tool_width)
+    for name, p in output.sensor_pressures(r).items():
+        assert p[-1] == pytest.approx(p_nom, rel=0.01), name
+    assert r.mass_error < 1e-6
+    print(f"\n1D, mean of eta0(T(z)): switch {r.t_switch:.3f} s, full {r.t_fill - r.t_switch:.2f} s "
+          f"after it, peak {F.max() / 1e3:.0f} kN")
+
+
 def test_timeseries_columns(pr75, tmp_path):
     output.write(pr75, tmp_path)
     header = (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")

@@ -94,18 +94,23 @@ class OneDSolver:
     def _velocity_phase(self, s: State) -> State:
         """Closing along the profile until F reaches F_max (located by secant) or max_time."""
         m, num, press = self.model, self.num, self.press
-        cut = None
+        cut = over = None
         while s.t < self.case.output.max_time - 1e-12:
             dt = min(cut or self.dt, self.case.output.max_time - s.t)
             got = self._land(s, dt, self.temperature.zero_shear_viscosity(), None)
-            if got is None:
+            if got is None and over is not None and over[2] < press.max_force * 1.05:
+                # the step cut to land on F_max failed (a very short step of a stiff charge,
+                # e.g. with viscosity_average: viscosity): the step that overshot is the switch
+                (got, dt), over = over[:2], None
+            elif got is None:
                 cut = self._shrink(dt, "the Newton iteration did not converge", s)
                 continue
             new, f, F, its = got
-            if F > press.max_force * (1 + 1e-4):
+            if F >= press.max_force * (1 - 1e-4):
                 F_old = self.records[-1].F
                 frac = (press.max_force - F_old) / (F - F_old) if F > F_old else 0.5
-                if frac * dt >= num.dt_min and F > press.max_force * 1.001:
+                if frac * dt >= num.dt_min and F > press.max_force * 1.001 and over is None:
+                    over = (got, dt, F)
                     cut, self.rejected = max(frac * dt, num.dt_min), self.rejected + 1
                     continue
                 self._accept(s, new, f, F, its, dt)   # within 0.1 %: the switch is here
@@ -114,6 +119,7 @@ class OneDSolver:
                 if self.bar:
                     self.bar.set_description("force control")
                 return new
+            over = None
             change = self._change(s, new)
             if change > 2 and cut is None and dt > num.dt_min:
                 self.dt, self.rejected = self._shrink(dt, None, s), self.rejected + 1
@@ -144,6 +150,13 @@ class OneDSolver:
                     break
                 done, n = finer, 2 * n
             if done is None:
+                # no closing speed found (the secant from a standing press, or the charge
+                # pushing back harder than F_max as its fibers' stress relaxes outward): the
+                # press holds the gap for this period if that keeps F at F_max or above
+                held = self._control_period(s, T, n, hold=0.0)
+                if held is not None and held[0][-1][3] >= self.press.max_force:
+                    done = held
+            if done is None:
                 if T / n < 4 * num.dt_min:
                     raise RuntimeError(f"1D model: force control failed at t = {s.t:.6g} s "
                                        f"(no closing speed gives F = F_max over {T:g} s)")
@@ -162,11 +175,12 @@ class OneDSolver:
                 self.bar.update(min(s.t - self.t_switch, self.case.output.end_after_switch) - self.bar.n)
         return s
 
-    def _control_period(self, s: State, T: float, n: int):
+    def _control_period(self, s: State, T: float, n: int, hold: float | None = None):
         """Closing speed of one control period so that the controller is satisfied at its end.
 
         n == 1: a single implicit step with the constraint in its Newton system.
         n > 1: substeps at a held speed, the speed found by secant iteration on g(hdot, F_end).
+        ``hold``: n substeps at this closing speed instead (m/s).
         Returns ([(old, new, fields, F, iterations), ...], largest change) or None.
         """
         eta0 = self.temperature.zero_shear_viscosity()   # the temperature lags by a period
@@ -181,7 +195,9 @@ class OneDSolver:
                 st = got[0]
             return out
 
-        if n == 1:
+        if hold is not None:
+            run = shoot(hold)
+        elif n == 1:
             run = shoot(None)
         else:
             run = self._secant(shoot, lambda u, r: self.press.constraint(s.h, u, r[-1][3], T), s.hdot)
@@ -206,7 +222,8 @@ class OneDSolver:
         if g0 is None:
             return None
         lo = hi = None                       # bracket: g(lo) < 0 < g(hi)
-        u1 = u0 * (1 - 0.02 * np.sign(g0)) if u0 != 0 else -1e-5
+        # from a standing press (the mold held after an overshoot) a relative step would not move
+        u1 = u0 * (1 - 0.02 * np.sign(g0)) if abs(u0) > 1e-7 else -1e-5
         for _ in range(maxiter):
             if abs(g0) < tol:
                 return r0
