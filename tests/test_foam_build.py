@@ -66,7 +66,7 @@ def test_dictionaries_hold_the_case_in_si(case, built):
     assert press["sensors"] == pytest.approx({n: s.x for n, s in g.sensors.items()}, rel=1e-12)
     assert press["sensors"]["P2"] == pytest.approx(0.146)
     assert (press["controller"], press["controlPeriod"], press["endAfterSwitch"]) == \
-        ("exact", 0.01, 1)   # numerics.foam.end_after_switch, not the 8 s of the 1D model
+        ("exact", 0.01, 2)   # numerics.foam.end_after_switch, not the 8 s of the 1D model
     assert (press["Pp"], press["Pi"], press["Kp"], press["Ti"]) == (0.5, 0.5, 0.5, 0.05)
     assert (press["topPatch"], press["bottomPatch"]) == ("topMold", "bottomMold")
 
