@@ -291,9 +291,11 @@ def test_squeeze_with_fiber_stress_and_time_step_convergence(tmp_path):
 
 def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
     """foamsmc export: vtu and abaqus files carry, cell by cell, the orientation tensor of the
-    solver's own field file (read independently of VTK's reader), the fiber volume fraction
-    (card value times the SMC fraction) and the mesh of the last write time."""
+    solver's own field file (and the same as VTK's OpenFOAM reader reads it, independently of
+    foamsmc's parser), the fiber volume fraction (card value times the SMC fraction) and the
+    mesh of the last write time."""
     import meshio
+    import pyvista as pv
 
     from foamsmc.foam.post import read_internal_field
 
@@ -311,6 +313,12 @@ def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
         assert A[:, i, j] == pytest.approx(A_file[:, c], abs=1e-6)
         assert A[:, j, i] == pytest.approx(A_file[:, c], abs=1e-6)
     assert np.trace(A, axis1=1, axis2=2) == pytest.approx(1, abs=1e-6)
+    reader = pv.OpenFOAMReader(str(d / "case.foam"))
+    reader.set_active_time_value(float(last))
+    reader.cell_to_point_creation = False
+    A_vtk = np.asarray(reader.read()["internalMesh"].cell_data["A"])  # xx yy zz xy yz xz
+    for c, (i, j) in enumerate([(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)]):
+        assert A[:, i, j] == pytest.approx(A_vtk[:, c], abs=1e-6)
     phi = vtu.cell_data["fiber_volume_fraction"][0]
     assert phi == pytest.approx(phi_f * np.clip(alpha, 0, 1), abs=1e-6)
     assert vtu.points[:, 2].max() == pytest.approx(press(d)["h"][-1], rel=1e-6)   # moved mesh

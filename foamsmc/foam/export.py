@@ -11,8 +11,8 @@ The cells of the smcFoam mesh at the chosen write time (the moved mesh, SI metre
 Formats (meshio): ``vtu`` (one file, the tensor as 9 components, row by row: ParaView shows it
 as a tensor) and ``abaqus`` (the mesh as ``.inp``, element labels 1..n in cell order, and
 ``<name>_orientation.csv`` with one row per element label: centroid, the six independent
-components of A and the fiber volume fraction). The fields are read with VTK's OpenFOAM
-reader (pyvista); smcFoam writes ASCII fields.
+components of A and the fiber volume fraction). The cells come from foamsmc.foam.fields (the
+mesh through VTK's OpenFOAM reader, the ASCII fields smcFoam writes from their files).
 """
 
 from __future__ import annotations
