@@ -17,7 +17,8 @@ from foamsmc.config.case import load_case
 from foamsmc.errors import InputError
 from foamsmc.foam import build_case, post_case, run_case
 from foamsmc.foam.build import Mesh, stack_temperature
-from foamsmc.foam.post import VentLossWarning, read_internal_field, read_press_dat
+from foamsmc.foam.fields import read_internal_field
+from foamsmc.foam.post import VentLossWarning, read_press_dat
 from foamsmc.foam.run import FoamRunError, Progress, foam_command, parse_line, prepare_case
 from foamsmc.materials import thermal
 from foamsmc.oned.temperature import ChargeTemperature

@@ -297,7 +297,7 @@ def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
     import meshio
     import pyvista as pv
 
-    from foamsmc.foam.post import read_internal_field
+    from foamsmc.foam.fields import read_internal_field
 
     d = elongation_run
     last = "0.1"

@@ -457,7 +457,7 @@ def check_cell_centres(case_dir: str | Path) -> float:
     case with :class:`Mesh`'s, on which 0/T was written; returns the largest difference
     (m).  Raises RuntimeError if any differs by more than 1e-9 of the domain extent."""
     from foamsmc.config.case import load_case
-    from foamsmc.foam.post import read_internal_field
+    from foamsmc.foam.fields import read_internal_field
     from foamsmc.foam.run import foam_command
     d = Path(case_dir)
     case = load_case(d / "case.yaml")

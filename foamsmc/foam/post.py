@@ -11,7 +11,6 @@ A run with bundles adds their results (foamsmc.bundles.results).
 
 from __future__ import annotations
 
-import re
 import warnings
 from pathlib import Path
 
@@ -19,7 +18,6 @@ import numpy as np
 
 from foamsmc import units
 from foamsmc.errors import InputError
-from foamsmc.foam.fields import read_internal_field  # noqa: F401  (used by the tests, build)
 
 #: Columns press.dat must have (besides p_<sensor>).
 REQUIRED = ("t", "h", "hdot", "F", "mode", "smcMass", "smcOut")
