@@ -24,7 +24,8 @@
     }
 
     // The compacting SMC relaxes U on the paste's part of the matrix alone
-    // (its diagonal and across-gap coupling before the fiber terms). The
+    // (its diagonal and across-gap coupling before the fiber and bundle
+    // terms; taken only when such terms follow, else it is the whole). The
     // implicit half of the fiber stress's both-sides diffusion, ~1e3 times
     // the paste's coefficients, already damps every outer iteration; relaxed
     // on top of it (factor 0.7) the plug modes moved so little per iteration
@@ -33,11 +34,13 @@
     // (0.9 % after 200 iterations), the 75 % trial's sensors 22-54 bar RMS
     // off the 1D model (P1-P7 8-11 bar with the fiber part unrelaxed). The
     // incompressible SMC needs it relaxed (6.2 with fibers diverged).
-    const bool relaxFibers = compaction.incompressible();
-    const scalarField Dpaste(relaxFibers ? scalarField() : UEqn.diag());
+    const bool pasteOnly =
+        !compaction.incompressible()
+     && (orientation.fiberStress() || (bundles.valid() && bundles->twoWay()));
+    const scalarField Dpaste(pasteOnly ? UEqn.diag() : scalarField());
     const scalarField gapPaste
     (
-        relaxFibers ? scalarField() : gapCoupling(UEqn)()
+        pasteOnly ? gapCoupling(UEqn)() : scalarField()
     );
 
     // Fiber stress, explicit (it is ~2500 times the paste's viscous stress).
@@ -103,10 +106,10 @@
         {
             const scalar factor = mesh.equationRelaxationFactor(name);
             scalarField& D = UEqn.diag();
-            scalarField Drelax(relaxFibers ? D : Dpaste);
+            scalarField Drelax(pasteOnly ? Dpaste : D);
             if (relaxation == "gap")
             {
-                Drelax -= relaxFibers ? gapCoupling(UEqn)() : gapPaste;
+                Drelax -= pasteOnly ? gapPaste : gapCoupling(UEqn)();
                 Drelax = max(Drelax, 0.0);
             }
 
