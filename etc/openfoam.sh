@@ -345,11 +345,9 @@ openfoam_lninclude() {
 }
 
 setup_openfoam() {
-    _foamsmc_of_packages
-    _foamsmc_of_source
-    _foamsmc_of_env "$FOAMSMC_OF_SRC"
-    _foamsmc_of_wmake_tools
-    openfoam_lninclude "${FOAMSMC_OF_LNINCLUDE[@]}"
+    # && ... || return: callers test this function (if ! ...), where set -e does not act
+    _foamsmc_of_packages && _foamsmc_of_source && _foamsmc_of_env "$FOAMSMC_OF_SRC" \
+        && _foamsmc_of_wmake_tools && openfoam_lninclude "${FOAMSMC_OF_LNINCLUDE[@]}" || return 1
     say "OpenFOAM $WM_PROJECT_VERSION ready: WM_PROJECT_DIR=${WM_PROJECT_DIR#"$FOAMSMC_ROOT"/}, solvers -> build/bin, libraries -> build/lib"
 }
 
@@ -361,6 +359,7 @@ setup_solver() {
     else
         say "building smcFoam and libsmc (solver/Allwmake, about 2 minutes)"
     fi
-    _foamsmc_of_logged smcFoam-build.log "$FOAMSMC_ROOT/solver/Allwmake" -s
+    # || return: callers test this function (if ! ...), where set -e does not act
+    _foamsmc_of_logged smcFoam-build.log "$FOAMSMC_ROOT/solver/Allwmake" -s || return 1
     say "smcFoam ready: ${FOAM_USER_APPBIN#"$FOAMSMC_ROOT"/}/smcFoam"
 }

@@ -167,6 +167,8 @@ class Foam(Strict):
     # under-relaxation of p_rgh per outer iteration (U's is set per cell, see fvSolution)
     pressure_relaxation: float = pydantic.Field(default=0.3, gt=0, le=1)
     end_after_switch: Optional[Q("time", gt=0)] = None    # default output.end_after_switch
+    # how the press estimates dF/dhdot after the switch (pressController.H, docs/press.md)
+    press_sensitivity: Literal["proportional", "secant"] = "proportional"
     write_interval: Q("time", gt=0) = 0.1
     processors: int = pydantic.Field(default=1, ge=1)
     vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)

@@ -380,6 +380,7 @@ def render(case: Case) -> dict[str, str]:
         "widthScale": num(g.tool_width / f.strip_width),
         "profile": "\n".join(f"    ({num(gap)} {num(speed)})" for gap, speed in pr.profile),
         "maxForce": num(pr.max_force), "controller": pr.controller,
+        "sensitivity": f.press_sensitivity,
         "controlPeriod": num(pr.control_period), "Pp": num(pr.P_p), "Pi": num(pr.P_i),
         "Kp": num(pr.pi.K_p), "Ti": num(pr.pi.T_i),
         "endAfterSwitch": num(f.end_after_switch or case.output.end_after_switch),

@@ -22,6 +22,14 @@ Foam::pressController::controllerTypeNames
 });
 
 
+const Foam::Enum<Foam::pressController::sensitivityType>
+Foam::pressController::sensitivityTypeNames
+({
+    { sensitivityType::proportional, "proportional" },
+    { sensitivityType::secant, "secant" },
+});
+
+
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
 void Foam::pressController::readParameters()
@@ -40,6 +48,12 @@ void Foam::pressController::readParameters()
         "controller",
         dict,
         controllerType::exact
+    );
+    sensitivityModel_ = sensitivityTypeNames.lookupOrDefault
+    (
+        "sensitivity",
+        dict,
+        sensitivityType::proportional
     );
     controlPeriod_ = dict.lookupOrDefault<scalar>("controlPeriod", 0.01);
     Pp_ = dict.lookupOrDefault<scalar>("Pp", 0.5);
@@ -162,6 +176,33 @@ void Foam::pressController::decide(const scalar t, const scalar F)
             b = S;
         }
 
+        if (sensitivityModel_ == sensitivityType::secant)
+        {
+            // F_1(h1) = F + drift T_c + G (h1 - h0)
+            if (periodSensitivity_ == 0)
+            {
+                // at the switch: the drift of a compacting charge scales
+                // with the speed
+                const scalar Gr = drift_*Tc/hRef;
+                periodSensitivity_ = (Gr*Sp > 0 ? Gr : Sp);
+            }
+            else if (mag(h0 - hdotHeld_) >= 0.01*mag(hdotHeld_))
+            {
+                // secant (Broyden) update from the miss of the prediction;
+                // smaller speed changes drown in the noise of F
+                periodSensitivity_ += (F - FPredicted_)/(h0 - hdotHeld_);
+            }
+            // the sign of the proportional model, 1e-3 to 5 times its size
+            periodSensitivity_ = sign(Sp)*min
+            (
+                max(periodSensitivity_*sign(Sp), 1e-3*mag(Sp)),
+                5*mag(Sp)
+            );
+            b = periodSensitivity_;
+            a = F + drift_*Tc - b*h0;
+            sensitivityUsed_ = b;
+        }
+
         if (controller_ == controllerType::exact)
         {
             h1 = (maxForce_ - a)/b;
@@ -180,8 +221,10 @@ void Foam::pressController::decide(const scalar t, const scalar F)
                 hdotM_*(integral_ + c*(maxForce_ - a)/maxForce_)
                /(1 + hdotM_*c*b/maxForce_);
         }
+        FPredicted_ = a + b*h1;
     }
 
+    hdotHeld_ = h0;
     hdot_ = h1;
     periodEnd_ = t + Tc;
 }
@@ -240,7 +283,11 @@ Foam::pressController::pressController(const objectRegistry& obr)
     drift_(0),
     haveSensitivity_(false),
     sensitivity_(0),
-    sensitivityUsed_(0)
+    sensitivityUsed_(0),
+    sensitivityModel_(sensitivityType::proportional),
+    periodSensitivity_(0),
+    FPredicted_(0),
+    hdotHeld_(0)
 {
     readParameters();
 }
@@ -392,6 +439,7 @@ void Foam::pressController::update
             epsSum_ = 0;
             epsLast_ = 0;
             haveSensitivity_ = false;
+            periodSensitivity_ = 0;
 
             Info<< "Press: switch to force control at t = " << t
                 << ", h = " << h << ", F = " << F
@@ -448,6 +496,9 @@ void Foam::pressController::store(dictionary& d) const
     d.set("haveSensitivity", haveSensitivity_);
     d.set("sensitivity", sensitivity_);
     d.set("sensitivityUsed", sensitivityUsed_);
+    d.set("periodSensitivity", periodSensitivity_);
+    d.set("FPredicted", FPredicted_);
+    d.set("hdotHeld", hdotHeld_);
 }
 
 
@@ -472,6 +523,9 @@ void Foam::pressController::restore(const dictionary& d)
     haveSensitivity_ = d.get<bool>("haveSensitivity");
     sensitivity_ = d.get<scalar>("sensitivity");
     sensitivityUsed_ = d.get<scalar>("sensitivityUsed");
+    periodSensitivity_ = d.getOrDefault<scalar>("periodSensitivity", 0);
+    FPredicted_ = d.getOrDefault<scalar>("FPredicted", 0);
+    hdotHeld_ = d.getOrDefault<scalar>("hdotHeld", 0);
 
     Info<< "Press: restart in " << (switched_ ? "force" : "velocity")
         << " mode at hdot = " << hdot_;

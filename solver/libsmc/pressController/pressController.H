@@ -36,6 +36,18 @@ Description
       measurement is off by more than a factor 5 (or of the wrong sign). The
       speed may change by at most a factor 4 per period. F returns to
       maxForce within a few periods (one, if F is proportional to hdot).
+    - sensitivity secant (optional, for exact and pi): instead, the model
+      F_1(hdot_1) = F_0 + r T_c + G (hdot_1 - hdot_0), G the period's
+      sensitivity: G = r T_c/hdot_0 at the switch (the drift of a compacting
+      charge scales with the speed), then a secant (Broyden) update after
+      every period from the miss of its prediction, when the speed changed
+      by 1 % or more; G keeps the sign of F/hdot, within 1e-3 to 5 times its
+      size. The proportional model overestimates the sensitivity of a charge
+      whose force is compaction pressure and power-law friction ~40 times
+      over (isothermal 75 % trial at 50 degC: F overshot maxForce by 8 %,
+      then fell 19 % below it); it suits a charge whose force is the fiber
+      stress, where the secant model, chasing the noise of F and the
+      negative stiffness of a shear-thinning charge, runs away (docs/press.md).
     - pi: press.py's continuous PI on e = (maxForce - F)/maxForce,
       hdot = hdot_m (I + T_c e/T_i + K_p e), I = 1 at the switch and
       I += dt e/T_i over each accepted time step. press.py applies it
@@ -59,6 +71,7 @@ Usage
     profile         ( (0.01 -0.001) (0 -0.001) );   // (gap speed), gaps decreasing
     maxForce        4.4e6;
     controller      exact;                  // exact | pi | pi_paper
+    sensitivity     proportional;           // optional: proportional | secant
     controlPeriod   0.01;
     Pp 0.5; Pi 0.5; Kp 0.5; Ti 0.05;
     endAfterSwitch  8;                      // 0: run to endTime
@@ -104,6 +117,15 @@ public:
     };
 
     static const Enum<controllerType> controllerTypeNames;
+
+    //- How exact and pi estimate the force's response to the speed
+    enum class sensitivityType
+    {
+        proportional,
+        secant
+    };
+
+    static const Enum<sensitivityType> sensitivityTypeNames;
 
 
 private:
@@ -184,6 +206,14 @@ private:
 
         //- dF/dhdot used by the last decision
         scalar sensitivityUsed_;
+
+        //- sensitivity secant: the period's dF_1/dhdot_1 (0 until the
+        //  switch), the force predicted for the end of the current period
+        //  and the speed of the period before it
+        sensitivityType sensitivityModel_;
+        scalar periodSensitivity_;
+        scalar FPredicted_;
+        scalar hdotHeld_;
 
 
     // Private Member Functions
