@@ -8,6 +8,8 @@ compaction EOS, Newtonian isothermal paste (eta = D1/2), no fiber stress.
   D_zz = hdot/h, the Hencky strain E = ln(rho0/rho) follows dE/dt = D_xx + D_zz, the stack
   length dX/dt = D_xx X and the press force F = W X (p - (2/3) eta (2 D_zz - D_xx)) with
   p = p_EOS(E): an ODE (scipy), independent of both the 3D and the 1D model.
+- Force control of a compacting charge (friction- and compaction-borne force): smcFoam's press
+  with the secant sensitivity against the 1D model's exact control, which re-solves the flow.
 """
 
 import shutil
@@ -20,6 +22,7 @@ from scipy.integrate import solve_ivp
 from foamsmc.config.case import load_case
 from foamsmc.foam import build_case, run_case
 from foamsmc.foam.post import read_press_dat
+from foamsmc.oned import run as run_oned
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
@@ -156,3 +159,28 @@ def test_temperature_stays_between_the_initial_and_the_mold_temperature(tmp_path
           f"{hi - 273.15:.3f} degC (initial {T0 - 273.15:g}, mold {TM - 273.15:g})")
     assert len(times) >= 5 and hi - lo > 30.0          # it did heat
     assert lo >= T0 - 1e-3 and hi <= TM + 1e-3
+
+
+def test_force_control_of_a_compacting_charge_with_the_secant_sensitivity(tmp_path):
+    """Switch at 2 kN (32 ms), exact control with a 10 ms period to 150 ms: the force is
+    compaction pressure held by friction, so it answers the closing speed through the
+    density's drift, not in proportion. With numerics.foam.press_sensitivity=secant the
+    force is within 1.5 % of F_max from 5 periods after the switch on (0.84 %), and the gap
+    follows the 1D model's exact control within 5 % of its closing after the switch (0.19 um
+    of 14.7 um; the proportional model drifts to 21 % above F_max and 6 um below)."""
+    overrides = ["press.max_force=2 kN", "output.max_time=150 ms"]
+    case, p = run(tmp_path / "secant", *overrides, "numerics.foam.press_sensitivity=secant")
+    oned = run_oned(load_case(CASE, [*PASTE, *overrides]), progress=False)
+    t1, h1 = oned.series("t"), oned.series("h")
+    # the switch: the last step in velocity mode, cut to land on F_max
+    assert oned.t_switch == pytest.approx(p["t"][np.argmax(p["mode"] == "force") - 1], abs=1e-3)
+    settled = p["t"] > oned.t_switch + 0.05
+    errF = np.abs(p["F"][settled] / case.press.max_force - 1).max()
+    closing = np.interp(oned.t_switch, t1, h1) - h1[-1]
+    errh = np.abs(p["h"][settled] - np.interp(p["t"][settled], t1, h1)).max()
+    print(f"\nsecant force control: switch {oned.t_switch * 1e3:.1f} ms, force within {errF:.1e} "
+          f"of F_max, gap within {errh * 1e9:.0f} nm of the 1D model's ({closing * 1e9:.0f} nm "
+          f"closed after the switch); end hdot {p['hdot'][-1] * 1e3:.4f} mm/s "
+          f"(1D {oned.series('hdot')[-1] * 1e3:.4f})")
+    assert errF < 0.015
+    assert errh < 0.05 * closing
