@@ -245,7 +245,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "against the first run.")
     p.add_argument("runs", nargs="+", type=Path)
     p.add_argument("--label", action="append", help="a label per run, in order (repeatable)")
-    p.add_argument("--case", type=Path, help="the case YAML, for F_max and the nominal pressure")
+    p.add_argument("--case", type=Path, help="the case YAML, for F_max, the nominal pressure and the tool length (fill times)")
     _add_set(p)
     p.add_argument("-o", "--output", type=Path, default=Path("results/compare"))
     p.set_defaults(func=cmd_compare)

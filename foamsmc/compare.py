@@ -41,15 +41,22 @@ def load_frame(path: str | Path) -> dict[str, np.ndarray]:
     return fr
 
 
-def metrics(fr: dict[str, np.ndarray]) -> dict[str, float]:
-    """Switch time, fill time, peak force and final values of one run (engineers' units)."""
+def metrics(fr: dict[str, np.ndarray], tool_length: float | None = None) -> dict[str, float]:
+    """Switch time, fill time, peak force and final values of one run (engineers' units).
+
+    The tool is full when the front X reaches ``tool_length`` (mm; smcFoam's runs end there),
+    or, without it, when X reaches its largest value and stays there."""
     t, rel = fr["t"], fr.get("t_rel", np.full_like(fr["t"], np.nan))
     out = {"switch (s after contact)": float(t[np.argmax(np.isfinite(rel))]) if np.any(np.isfinite(rel)) else np.nan,
            "peak force (kN)": float(np.nanmax(fr["F"])), "final force (kN)": float(fr["F"][-1])}
     if "X" in fr and np.any(np.isfinite(fr["X"])):
         X = fr["X"]
-        full = np.flatnonzero(X >= np.nanmax(X) - 1e-3)
-        filled = full.size and full[0] < len(X) - 1 and np.allclose(X[full[0]:], X[-1], atol=1e-3)
+        if tool_length is not None:
+            full = np.flatnonzero(X >= tool_length - 1e-3)
+            filled = full.size > 0
+        else:
+            full = np.flatnonzero(X >= np.nanmax(X) - 1e-3)
+            filled = full.size and full[0] < len(X) - 1 and np.allclose(X[full[0]:], X[-1], atol=1e-3)
         out["fill (s after switch)"] = float(fr["t_plot"][full[0]]) if filled else np.nan
     if np.any(np.isfinite(fr["Axx"])):
         out["final Axx"] = float(fr["Axx"][-1])
@@ -81,9 +88,10 @@ def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str
     outdir.mkdir(parents=True, exist_ok=True)
     from foamsmc import plots
     plots.save(plots.results_figure(list(zip(labels, frames)), case), outdir / "compare.png")
+    tool_length = case.geometry.tool_length * 1e3 if case is not None else None     # mm
     rows = []
     for lab, fr in zip(labels, frames):
-        rows.append({"run": lab, **metrics(fr), **(differences(frames[0], fr) if fr is not frames[0] else {})})
+        rows.append({"run": lab, **metrics(fr, tool_length), **(differences(frames[0], fr) if fr is not frames[0] else {})})
     keys = ["run"] + sorted({k for r in rows for k in r if k != "run"}, key=lambda k: (k.startswith("RMS"), k))
     lines = [",".join(keys)] + [",".join(r["run"] if k == "run" else
                                          ("" if k not in r or np.isnan(r[k]) else f"{r[k]:.5g}") for k in keys)

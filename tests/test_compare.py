@@ -29,6 +29,13 @@ def test_frame_round_trip_and_metrics(oned_run):
     assert m["peak force (kN)"] == pytest.approx(r.series("F").max() / 1e3, abs=1e-3)
     # fill read from the front position: the first record at the tool end
     assert m["fill (s after switch)"] == pytest.approx(r.t_fill - r.t_switch, abs=0.02)
+    # the same with the tool's length, as for an smcFoam run, which ends on the step the
+    # front reaches the tool end: cut the frame there
+    assert metrics(fr, 800.0)["fill (s after switch)"] == m["fill (s after switch)"]
+    end = int(np.argmax(fr["X"] >= 800.0 - 1e-3)) + 1
+    cut = {k: v[:end] for k, v in fr.items()}
+    assert np.isnan(metrics(cut)["fill (s after switch)"])          # the front could stop there
+    assert metrics(cut, 800.0)["fill (s after switch)"] == m["fill (s after switch)"]
 
 
 def test_differences_against_a_shifted_copy(oned_run, tmp_path):

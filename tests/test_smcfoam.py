@@ -250,6 +250,23 @@ def test_planar_elongation_orientation(elongation_run):
     assert np.abs(p["smcMass"] / p["smcMass"][0] - 1).max() < 1e-3
 
 
+def test_front_position_in_planar_elongation(elongation_run):
+    """press.dat's X, the front's tip (the farthest edge of a cell at least half SMC), in the
+    frictionless squeeze whose front is straight and exact: X = X0 h0/h. Within half a cell
+    (2.5 mm) and 0.5 mm for the smeared front (measured -2.58 to +2.46 mm)."""
+    case = load_case(elongation_run / "case.yaml")
+    p = press(elongation_run)
+    g = case.geometry
+    exact = g.stack_length * g.stack_height / p["h"]
+    dx = g.tool_length / case.numerics.foam.cells_x
+    err = p["X"] - exact
+    print(f"\nfront: X {p['X'][-1] * 1e3:.1f} mm at the end (exact {exact[-1] * 1e3:.2f} mm); "
+          f"X - exact from {err.min() * 1e3:+.2f} to {err.max() * 1e3:+.2f} mm, cells of "
+          f"{dx * 1e3:.1f} mm")
+    assert exact[-1] > 1.75 * g.stack_length
+    assert np.abs(err).max() < dx / 2 + 0.5e-3
+
+
 def fiber_squeeze(tmp_path, max_delta_t: str):
     """The frictionless Newtonian squeeze with the card's fibers (eta2/eta ~ 2490): force
     history against physics notes 6.2 with the fiber stress,

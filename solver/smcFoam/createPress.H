@@ -121,7 +121,7 @@ if (Pstream::master())
     os.precision(10);
     if (!append)
     {
-        os  << "# t h hdot F mode smcMass smcOut Axx Ayy Axy";
+        os  << "# t h hdot F mode smcMass smcOut Axx Ayy Axy X";
         for (const word& name : press.sensorNames())
         {
             os  << " p_" << name;

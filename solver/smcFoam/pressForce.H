@@ -5,8 +5,8 @@
 // dev(symm(grad(U))), sigmaF the fiber stress: the push of the charge on the top
 // mold, > 0 in compression.
 // Mold pressure at a sensor = -sigma_zz = p - tau_zz - sigmaF_zz on the
-// bottom mold, 0 on faces with alpha_f < 0.5. gradU: smcFoam.C, at the end
-// of the step.
+// bottom mold, 0 on faces with alpha_f < 0.5. X: the flow front's tip.
+// gradU: smcFoam.C, at the end of the step.
 {
     const scalar F =
         moldForce(p, mu, gradU, sigmaF, topPatchi, press.widthScale());
@@ -57,6 +57,53 @@
         )
        *runTime.deltaTValue();
 
+    // Flow front: the farthest point of a cell the SMC fills to half or more
+    // (the tip of the fountain flow)
+    scalar X = 0;
+    {
+        const labelListList& cellPoints = mesh.cellPoints();
+        const pointField& points = mesh.points();
+        forAll(alpha1, celli)
+        {
+            if (alpha1[celli] >= 0.5)
+            {
+                for (const label pointi : cellPoints[celli])
+                {
+                    X = max(X, points[pointi].x());
+                }
+            }
+        }
+    }
+    reduce(X, maxOp<scalar>());
+
+    // The tool is full when the paste shuts the vent (libsmc's vent
+    // condition, its fixed-value fraction on U): the incompressible SMC can
+    // then not be squeezed further, the pressure equation loses its last
+    // fixed value and the iterations diverge. The run ends there, its front
+    // at the tool's end (the 1D model's X = X_max; the smeared front then
+    // leaves the last ~2 cells before the vent below alpha = 0.5).
+    scalar ventOpen = 1;
+    {
+        const fvPatchVectorField& Uvent = U.boundaryField()[ventPatchi];
+        const scalarField& magSfVent = mesh.magSf().boundaryField()[ventPatchi];
+        const scalar ventArea = gSum(magSfVent);
+        if (isA<mixedFvPatchVectorField>(Uvent) && ventArea > 0)
+        {
+            const scalarField& shut =
+                refCast<const mixedFvPatchVectorField>(Uvent).valueFraction();
+            ventOpen = gSum((1 - shut)*magSfVent)/ventArea;
+            if (ventOpen < 1)
+            {
+                Info<< "Press: vent " << 100*ventOpen << " % open" << endl;
+            }
+        }
+    }
+    const bool full = ventOpen < press.ventOpenToEnd();
+    if (full)
+    {
+        X = mesh.bounds().max().x();
+    }
+
     const word mode = press.mode();
 
     Info<< "Press: t = " << runTime.value()
@@ -73,7 +120,8 @@
         OFstream& os = pressFilePtr();
         os  << runTime.value() << ' ' << h << ' ' << hdot << ' ' << F
             << ' ' << mode << ' ' << smcMass << ' ' << smcOut
-            << ' ' << Aavg.xx() << ' ' << Aavg.yy() << ' ' << Aavg.xy();
+            << ' ' << Aavg.xx() << ' ' << Aavg.yy() << ' ' << Aavg.xy()
+            << ' ' << X;
         for (const scalar ps : sensorP)
         {
             os  << ' ' << ps;
@@ -101,30 +149,10 @@
             << " s after the switch" << endl;
         runTime.writeAndEnd();
     }
-    else
+    else if (full)
     {
-        // The tool is full when the paste shuts the vent (libsmc's vent
-        // condition, its fixed-value fraction on U): the incompressible SMC
-        // can then not be squeezed further, the pressure equation loses its
-        // last fixed value and the iterations diverge. End the run there.
-        const fvPatchVectorField& Uvent = U.boundaryField()[ventPatchi];
-        const scalarField& magSfVent = mesh.magSf().boundaryField()[ventPatchi];
-        const scalar ventArea = gSum(magSfVent);
-        if (isA<mixedFvPatchVectorField>(Uvent) && ventArea > 0)
-        {
-            const scalarField& shut =
-                refCast<const mixedFvPatchVectorField>(Uvent).valueFraction();
-            const scalar open = gSum((1 - shut)*magSfVent)/ventArea;
-            if (open < 1)
-            {
-                Info<< "Press: vent " << 100*open << " % open" << endl;
-            }
-            if (open < press.ventOpenToEnd())
-            {
-                Info<< "Press: the tool is full at t = " << runTime.value()
-                    << " s (vent " << 100*open << " % open): end" << endl;
-                runTime.writeAndEnd();
-            }
-        }
+        Info<< "Press: the tool is full at t = " << runTime.value()
+            << " s (vent " << 100*ventOpen << " % open): end" << endl;
+        runTime.writeAndEnd();
     }
 }
