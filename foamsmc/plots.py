@@ -180,7 +180,7 @@ def gap_figure(profiles, history, t_switch: float | None, title: str = ""):
     """Where the 3D flow departs from plug flow (foamsmc.foam.gap): for each station, U_x over
     its SMC mean (1 everywhere in plug flow) and the temperature through the gap at a few
     times (rows 1-2), and over time the shear measure (max - min U_x)/mean at every station
-    (row 3).  ``profiles``: {station: [gap.Profile]}, ``history``: gap.history's columns."""
+    (row 3).  ``profiles``: {station: [gap.Profile]}, ``history``: gap.Survey.history's columns."""
     names = list(profiles)
     t0 = t_switch or 0.0
     fig = plt.figure(figsize=(2.1 * max(len(names), 4) + 1, 9), layout="constrained")

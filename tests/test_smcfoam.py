@@ -378,7 +378,7 @@ def test_through_gap_profile_of_the_navier_slip_squeeze(tmp_path):
     p = press(d)
     worst = worst_mean = 0.0
     for x in (0.03, 0.06, 0.09):
-        prof = gap.profiles(d, {"x": x}, [0.01])["x"][0]
+        prof = gap.survey(d, {"x": x}).profiles([0.01])["x"][0]
         hdot = np.interp(prof.time, p["t"], p["hdot"])
         beta = 6 * eta_ / (lam * prof.gap)
         exact = navier_slip_profile(prof.z / prof.gap - 0.5, beta)

@@ -79,29 +79,41 @@ def column(cells: Cells, x: float) -> Profile:
                    f["T"][idx], f["mu"][idx], np.clip(f["alpha.smc"][idx], 0.0, 1.0))
 
 
-def history(case_dir: str | Path, stations: dict[str, float]) -> dict[str, np.ndarray]:
-    """The departure measures at each write time for each station name -> x (m): columns
-    ``t`` and ``<measure>_<station>``."""
+@dataclass
+class Survey:
+    """The column under each station at every write time of a run, each time read once."""
+
+    times: np.ndarray                     # s
+    columns: list[dict[str, Profile]]     # per write time: station -> Profile
+
+    def history(self) -> dict[str, np.ndarray]:
+        """The departure measures at each write time: columns ``t`` and
+        ``<measure>_<station>``."""
+        rows = []
+        for t, cols in zip(self.times, self.columns):
+            row = {"t": float(t)}
+            for name, prof in cols.items():
+                for key, v in prof.departure().items():
+                    row[f"{key}_{name}"] = v
+            rows.append(row)
+        return {k: np.array([r[k] for r in rows]) for k in rows[0]}
+
+    def profiles(self, times: list[float]) -> dict[str, list[Profile]]:
+        """{station: [Profile at the write time nearest to each of ``times`` (s)]}."""
+        chosen = sorted({int(np.argmin(np.abs(self.times - t))) for t in times})
+        return {name: [self.columns[i][name] for i in chosen] for name in self.columns[0]}
+
+
+def survey(case_dir: str | Path, stations: dict[str, float]) -> Survey:
+    """The columns under the stations (name -> x, m) at every write time of a run."""
     d = Path(case_dir)
     times = write_times(d, FIELDS)
     if not times:
         raise InputError("no write time with " + ", ".join(FIELDS) + ": run the case first",
                          file=str(d))
-    rows = []
+    columns, written = [], []
     for t in times:
         cells = read_cells(d, FIELDS, t)
-        row = {"t": cells.time}
-        for name, x in stations.items():
-            for key, v in column(cells, x).departure().items():
-                row[f"{key}_{name}"] = v
-        rows.append(row)
-    return {k: np.array([r[k] for r in rows]) for k in rows[0]}
-
-
-def profiles(case_dir: str | Path, stations: dict[str, float], times: list[float]):
-    """{station: [Profile at the write time nearest to each of ``times`` (s)]}."""
-    d = Path(case_dir)
-    written = write_times(d, FIELDS)
-    chosen = sorted({min(written, key=lambda w: abs(float(w) - t)) for t in times}, key=float)
-    cells = [read_cells(d, FIELDS, t) for t in chosen]
-    return {name: [column(c, x) for c in cells] for name, x in stations.items()}
+        written.append(cells.time)
+        columns.append({name: column(cells, x) for name, x in stations.items()})
+    return Survey(np.array(written), columns)

@@ -163,7 +163,8 @@ def write_gap(case_dir: Path, case, t_switch: float | None, out: Path) -> None:
     from foamsmc.oned import output
 
     stations = {name: s.x for name, s in case.geometry.sensors.items()}
-    hist = gap.history(case_dir, stations)
+    survey = gap.survey(case_dir, stations)
+    hist = survey.history()
     t0 = t_switch if t_switch is not None else 0.0
     fr = {"t": hist["t"], "t_rel": hist["t"] - t0 if t_switch is not None
           else np.full_like(hist["t"], np.nan)}
@@ -175,7 +176,7 @@ def write_gap(case_dir: Path, case, t_switch: float | None, out: Path) -> None:
     times = [t0 + w for w in case.output.profile_times]
     times = [t for t in times if hist["t"][0] - 0.05 <= t <= hist["t"][-1] + 0.05] \
         or list(np.linspace(hist["t"][0], hist["t"][-1], 4))
-    plots.save(plots.gap_figure(gap.profiles(case_dir, stations, times), hist, t_switch,
+    plots.save(plots.gap_figure(survey.profiles(times), hist, t_switch,
                                 f"{case.name} (smcFoam): through the gap, against plug flow"),
                out / "gap.png")
 
