@@ -154,28 +154,7 @@ void Foam::pressController::decide(const scalar t, const scalar F)
         const scalar hRef = (mag(h0) > VSMALL ? h0 : hdotM_);
         const scalar Sp = F/hRef;      // proportional model F ~ hdot
 
-        scalar S = Sp;
-        if
-        (
-            haveSensitivity_
-         && sensitivity_*Sp > 0
-         && mag(sensitivity_) < 5*mag(Sp)
-         && mag(sensitivity_) > 0.2*mag(Sp)
-        )
-        {
-            S = sensitivity_;
-        }
-        sensitivityUsed_ = S;
-
-        scalar a = F - S*hRef;
-        scalar b = S + drift_*Tc/hRef;
-        if (b*S <= 0)
-        {
-            // drift too strong to scale with the speed: keep it additive
-            a = F + drift_*Tc - S*hRef;
-            b = S;
-        }
-
+        scalar a, b;
         if (sensitivityModel_ == sensitivityType::secant)
         {
             // F_1(h1) = F + drift T_c + G (h1 - h0)
@@ -202,6 +181,30 @@ void Foam::pressController::decide(const scalar t, const scalar F)
             a = F + drift_*Tc - b*h0;
             sensitivityUsed_ = b;
         }
+        else
+        {
+            scalar S = Sp;
+            if
+            (
+                haveSensitivity_
+             && sensitivity_*Sp > 0
+             && mag(sensitivity_) < 5*mag(Sp)
+             && mag(sensitivity_) > 0.2*mag(Sp)
+            )
+            {
+                S = sensitivity_;
+            }
+            sensitivityUsed_ = S;
+
+            a = F - S*hRef;
+            b = S + drift_*Tc/hRef;
+            if (b*S <= 0)
+            {
+                // drift too strong to scale with the speed: keep it additive
+                a = F + drift_*Tc - S*hRef;
+                b = S;
+            }
+        }
 
         if (controller_ == controllerType::exact)
         {
@@ -222,9 +225,9 @@ void Foam::pressController::decide(const scalar t, const scalar F)
                /(1 + hdotM_*c*b/maxForce_);
         }
         FPredicted_ = a + b*h1;
+        hdotHeld_ = h0;
     }
 
-    hdotHeld_ = h0;
     hdot_ = h1;
     periodEnd_ = t + Tc;
 }
