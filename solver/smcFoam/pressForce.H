@@ -57,25 +57,6 @@
         )
        *runTime.deltaTValue();
 
-    // Flow front: the farthest point of a cell the SMC fills to half or more
-    // (the tip of the fountain flow)
-    scalar X = 0;
-    {
-        const labelListList& cellPoints = mesh.cellPoints();
-        const pointField& points = mesh.points();
-        forAll(alpha1, celli)
-        {
-            if (alpha1[celli] >= 0.5)
-            {
-                for (const label pointi : cellPoints[celli])
-                {
-                    X = max(X, points[pointi].x());
-                }
-            }
-        }
-    }
-    reduce(X, maxOp<scalar>());
-
     // The tool is full when the paste shuts the vent (libsmc's vent
     // condition, its fixed-value fraction on U): the incompressible SMC can
     // then not be squeezed further, the pressure equation loses its last
@@ -99,9 +80,26 @@
         }
     }
     const bool full = ventOpen < press.ventOpenToEnd();
-    if (full)
+
+    // Flow front: the farthest point of a cell the SMC fills to half or more
+    // (the tip of the fountain flow); the tool's end once it is full
+    scalar X = mesh.bounds().max().x();
+    if (!full)
     {
-        X = mesh.bounds().max().x();
+        X = 0;
+        const labelListList& cellPoints = mesh.cellPoints();
+        const pointField& points = mesh.points();
+        forAll(alpha1, celli)
+        {
+            if (alpha1[celli] >= 0.5)
+            {
+                for (const label pointi : cellPoints[celli])
+                {
+                    X = max(X, points[pointi].x());
+                }
+            }
+        }
+        reduce(X, maxOp<scalar>());
     }
 
     const word mode = press.mode();
