@@ -90,19 +90,19 @@ def test_drag_of_rigid_rods_in_extension(runs):
 
 
 def test_two_way_press_pays_the_bundles_work(runs):
-    """dF hdot/widthScale between P and 1.08 P; the matrix gets the opposite of the drag."""
+    """dF hdot/widthScale within 1 % of P; the matrix gets the opposite of the drag."""
     _, none, _, _ = runs["none_two_way"]
     case, two, b, _ = runs["two_way"]
     width = case.geometry.tool_width / case.numerics.foam.strip_width
     t = b[:, 0]
-    late = t > 2e-3                    # the implicit drag settles within a few steps
+    late = t > t[0]                    # the reaction acts from the second step on
     dF = (np.interp(t, two["t"], two["F"]) - np.interp(t, none["t"], none["F"])) / width
     work = dF * -np.interp(t, two["t"], two["hdot"])
     ratio = work[late] / b[late, 5]
     print(f"two-way: press work of the bundles / their dissipation {ratio.min():.4f} .. "
           f"{ratio.max():.4f}; force {dF[late].mean() * width:.0f} N on "
           f"{np.interp(0.02, none['t'], none['F']):.0f} N")
-    assert np.all(ratio > 0.995) and np.all(ratio < 1.08)
+    assert np.all(np.abs(ratio - 1) < 0.01)
     drag, reaction = b[:, 2:5], b[:, 6:9]
     scale = b[:, 5].max() / np.abs(two["hdot"]).max()        # N, a segment drag's order
     assert np.max(np.abs(drag + reaction)) < 1e-9 * scale
@@ -204,3 +204,37 @@ def test_two_ranks_move_the_coupled_bundles_as_one(runs, tmp_path):
     print(f"\n2 ranks vs serial, two-way: force {errF:.1e}, nodes {dx:.1e} m apart")
     assert errF < 3e-3        # the outer iterations stop within force_tolerance 1e-3
     assert dx < 0.01 * SEGMENT
+
+
+@pytest.fixture(scope="module")
+def compacting(tmp_path_factory):
+    """press.dat of the tiny strip as the card has it (compacting, shear-thinning, hot molds,
+    friction) over 10 ms: with its full bundle population two-way (no contact) and without."""
+    out = {}
+    for run in ("matrix", "bundles"):
+        d = tmp_path_factory.mktemp("compacting") / run
+        case = load_case(CASE, ["bundles.seed=1", "bundles.contact=false",
+                                "output.max_time=10 ms"])
+        build_case(case, d)
+        if run == "matrix":           # the same case, no fiber stress (build.fiber_stress_ratio)
+            (d / "constant" / "bundleProperties").unlink()
+        run_case(d, progress=False)
+        out[run] = read_press_dat(d / "postProcessing" / "press.dat")
+    return out
+
+
+def test_two_way_bundles_stiffen_a_compacting_charge(compacting):
+    """The bundles' drag acts on the matrix a step late and is stiff (~700 times the paste's
+    viscosity), so what the flow changes in their tension over the step is taken with the
+    step (bundleCloud::reaction). They add resistance: the press force is the matrix's alone or
+    more at every step (within 2 %), 5 % more at 10 ms, and it rises as smoothly. (Held to its last velocity by an implicit
+    drag -K (U - U^n) instead, the charge pushed with 0.29 of the matrix's force at 10 ms.)"""
+    matrix, bundles = compacting["matrix"], compacting["bundles"]
+    ratio = bundles["F"] / np.interp(bundles["t"], matrix["t"], matrix["F"])
+    print(f"\ncompacting strip, two-way bundles / matrix alone: {ratio.min():.4f} .. "
+          f"{ratio.max():.4f}, {ratio[-1]:.4f} at {bundles['t'][-1] * 1e3:.0f} ms "
+          f"({bundles['F'][-1]:.0f} N)")
+    # (0.9915 on the first coupled step: the drag of the first, still settling, flow)
+    assert ratio.min() > 0.98
+    assert ratio[-1] > 1.05
+    assert np.all(np.diff(bundles["F"]) > 0)

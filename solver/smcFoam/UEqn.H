@@ -13,7 +13,8 @@
 
     // grad(U) of this iteration, once for both explicit stresses
     tmp<volTensorField> tgradU;
-    if (viscousTranspose || orientation.fiberStress())
+    const bool twoWayBundles = bundles.valid() && bundles->twoWay();
+    if (viscousTranspose || orientation.fiberStress() || twoWayBundles)
     {
         tgradU = fvc::grad(U);
     }
@@ -36,7 +37,7 @@
     // incompressible SMC needs it relaxed (6.2 with fibers diverged).
     const bool pasteOnly =
         !compaction.incompressible()
-     && (orientation.fiberStress() || (bundles.valid() && bundles->twoWay()));
+     && (orientation.fiberStress() || twoWayBundles);
     const scalarField Dpaste(pasteOnly ? UEqn.diag() : scalarField());
     const scalarField gapPaste
     (
@@ -74,9 +75,9 @@
     }
 
     // The bundles' drag on the matrix (two-way coupling)
-    if (bundles.valid() && bundles->twoWay())
+    if (twoWayBundles)
     {
-        UEqn -= bundles->reaction(U);
+        UEqn -= bundles->reaction(U, tgradU());
     }
 
     // Under-relaxation of U, smcFoam's own (PIMPLE entry relaxation, default

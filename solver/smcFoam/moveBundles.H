@@ -13,7 +13,11 @@ if (bundles.valid())
     Info<< "Bundles: length error " << lengthError
         << ", drag " << drag << " N, power " << bundles->power()
         << " W, seconds matrix " << matrixSeconds << " bundles "
-        << bundleSeconds;
+        << bundleSeconds << " (sample " << bundles->split()[0]
+        << ", lengths " << bundles->split()[1] << ", contact "
+        << bundles->split()[2] << ", drag and reaction "
+        << bundles->split()[3] << "; lists reused "
+        << bundles->reuseFraction() << ")";
     if (bundles->contacts())
     {
         Info<< ", contacts " << bundles->contacts() << " ("

@@ -5,6 +5,11 @@
 #include "bundleCloud.H"
 #include "fvMatrices.H"
 #include "fvmSup.H"
+#include "fvmLaplacian.H"
+#include "fvcLaplacian.H"
+#include "zeroGradientFvPatchFields.H"
+#include "fvcGrad.H"
+#include "fvcDiv.H"
 #include "IFstream.H"
 #include "OFstream.H"
 #include "OSspecific.H"
@@ -96,6 +101,14 @@ void Foam::bundleCloud::setSegments()
     {
         rest_[s] = mag(x_[segments_[s].second()] - x_[segments_[s].first()]);
     }
+    length_.setSize(segments_.size());
+    for (label b = 0; b < size(); ++b)
+    {
+        const label first = start_[b] - b, last = start_[b + 1] - b - 1;
+        scalar L = 0;
+        for (label s = first; s < last; ++s) L += rest_[s];
+        for (label s = first; s < last; ++s) length_[s] = L;
+    }
 }
 
 
@@ -103,7 +116,8 @@ void Foam::bundleCloud::update
 (
     const pointField& q,
     neighbourList& list,
-    const pointField& centres
+    const pointField& centres,
+    const scalar reach
 ) const
 {
     // Where a point or the closing mesh moved by half the skin, the list
@@ -118,7 +132,7 @@ void Foam::bundleCloud::update
         list.span = span;
     }
     autoPtr<indexedOctree<treeDataPoint>> search;
-    const scalar reach2 = sqr(radius_ + skin_);
+    const scalar reach2 = sqr(reach + skin_);
     forAll(q, j)
     {
         if (all || magSqr(q[j] - list.at[j]) > sqr(0.5*skin_))
@@ -162,7 +176,7 @@ void Foam::bundleCloud::fit
     const label n = pts.size();
 
     const pointField q(inPlane(pts));
-    update(q, list, C);
+    update(q, list, C, radius_);
     autoPtr<indexedOctree<treeDataPoint>> cells;
 
     scalarField r(n, radius_);
@@ -297,6 +311,14 @@ Foam::bundleCloud::cellFits Foam::bundleCloud::fitCells
     cellFits fits;
     fits.C = globalCentres();
     fit(U, alpha, fits.C, cellList_, fits.a, fits.g);
+
+    // The centres within 2 cellReach_ of each (the nodes' walks)
+    fits.around.setSize(fits.C.size());
+    autoPtr<indexedOctree<treeDataPoint>> search(tree(fits.C));
+    forAll(fits.C, m)
+    {
+        fits.around[m] = search().findSphere(fits.C[m], sqr(2*cellReach_));
+    }
     return fits;
 }
 
@@ -304,38 +326,64 @@ Foam::bundleCloud::cellFits Foam::bundleCloud::fitCells
 Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
 (
     const cellFits& fits,
-    const pointField& pts
+    const pointField& pts,
+    labelList& nearest
 ) const
 {
     const pointField& centres = fits.C;
     const vectorField& a = fits.a;
     const tensorField& g = fits.g;
+    const labelListList& around = fits.around;
 
     const pointField q(inPlane(pts));
-    update(q, nodeList_, centres);
     autoPtr<indexedOctree<treeDataPoint>> search;
+    if (last_.size() != q.size())
+    {
+        last_.setSize(q.size());
+        last_ = -1;
+    }
 
+    // The nearest centre by a walk from the last one: to the closest of
+    // the centres around while one is closer. A point in the mesh is
+    // within cellReach_ of its cell's centre, so where the walk ends that
+    // close, the nearest is within 2 cellReach_ of it, among those around,
+    // and the walk found it; otherwise (a first step, a point out of the
+    // mesh) the octree finds it.
     tmp<vectorField> tu(new vectorField(q.size(), Zero));
     vectorField& u = tu.ref();
+    nearest.setSize(q.size());
+    const scalar reach2 = sqr(cellReach_);
     forAll(q, j)
     {
-        label best = -1;
-        scalar d2 = GREAT;
-        for (const label c : nodeList_.cells[j])
+        label best = last_[j] < centres.size() ? last_[j] : -1;
+        scalar d2 = best >= 0 ? magSqr(centres[best] - q[j]) : GREAT;
+        for (label at = best; at >= 0; )
         {
-            const scalar e = magSqr(centres[c] - q[j]);
-            if (e < d2)
+            const label from = at;
+            for (const label c : around[from])
             {
-                d2 = e;
-                best = c;
+                const scalar e = magSqr(centres[c] - q[j]);
+                if (e < d2)
+                {
+                    d2 = e;
+                    at = c;
+                }
             }
+            best = at;
+            if (at == from) break;
         }
-        if (best < 0 && centres.size())
+        if ((best < 0 || d2 > reach2) && centres.size())
         {
-            // out of every cell's reach: the nearest centre
             if (!search.valid()) search = tree(centres);
             best = search().findNearest(q[j], GREAT).index();
+            ++searches_;
         }
+        else
+        {
+            ++reuses_;
+        }
+        last_[j] = best;
+        nearest[j] = best;
         if (best >= 0)
         {
             u[j] = a[best] + ((q[j] - centres[best]) & g[best]);
@@ -400,50 +448,45 @@ Foam::bundleCloud::inPlane(const pointField& pts) const
 void Foam::bundleCloud::weigh
 (
     const pointField& centres,
+    const labelList& nearest,
     const volScalarField& alpha,
     const volScalarField& mu
 )
 {
     const vectorField& C = mesh_.C().primitiveField();
     const scalarField& V = mesh_.V().field();
-    const pointField q(inPlane(centres));
-    const label n = q.size();
-    update(q, centreList_, C);
+    const label n = centres.size();
 
     // Gaussian weights alpha V exp(-d^2/(2 (r/2)^2)) of this rank's cells
-    // around each centre, kept for the reaction, and their sums over all
-    // ranks
-    offset_.setSize(n + 1);
-    offset_[0] = 0;
-    forAll(q, j)
+    // around every cell centre of all ranks (cellList_, kept by fitCells),
+    // and their sums over all ranks
+    kernelOffset_.setSize(n + 1);
+    kernelOffset_[0] = 0;
+    forAll(centres, m)
     {
-        offset_[j + 1] = offset_[j] + centreList_.cells[j].size();
+        kernelOffset_[m + 1] = kernelOffset_[m] + cellList_.cells[m].size();
     }
-    cells_.setSize(offset_[n]);
-    weights_.setSize(offset_[n]);
-    weights_ = 0;
+    kernelCells_.setSize(kernelOffset_[n]);
+    kernelWeights_.setSize(kernelOffset_[n]);
     W_.setSize(n);
     W_ = 0;
     scalarField Weta(n, Zero);
     const scalar twoSigma2 = 2*sqr(0.5*radius_);
     const scalar r2 = sqr(radius_);
-    forAll(q, j)
+    forAll(centres, m)
     {
-        label k = offset_[j];
-        for (const label i : centreList_.cells[j])
+        label k = kernelOffset_[m];
+        for (const label i : cellList_.cells[m])
         {
-            cells_[k] = i;
-            const scalar d2 = magSqr(C[i] - q[j]);
-            if (d2 <= r2)
-            {
-                const scalar w =
-                    (alpha[i] > 1e-6 ? alpha[i] : scalar(0))*V[i]
-                   *exp(-d2/twoSigma2);
-                weights_[k] = w;
-                W_[j] += w;
-                Weta[j] += w*mu[i];
-            }
-            ++k;
+            const scalar d2 = magSqr(C[i] - centres[m]);
+            const scalar w =
+                d2 > r2 || alpha[i] <= 1e-6
+              ? scalar(0)
+              : alpha[i]*V[i]*exp(-d2/twoSigma2);
+            kernelCells_[k] = i;
+            kernelWeights_[k++] = w;
+            W_[m] += w;
+            Weta[m] += w*mu[i];
         }
     }
     if (Pstream::parRun())
@@ -454,11 +497,17 @@ void Foam::bundleCloud::weigh
         Pstream::listCombineScatter(Weta);
     }
 
-    // a segment with no SMC in reach feels none
-    eta_.setSize(n);
-    forAll(eta_, j)
+    // A segment takes the matrix of its nodes' nearest centres, half each
+    // (one with no SMC in reach feels none)
+    nearest_ = nearest;
+    forAll(segments_, j)
     {
-        eta_[j] = W_[j] > 0 ? Weta[j]/W_[j] : 0;
+        scalar eta = 0;
+        for (const label m : {nearest[segments_[j].first()], nearest[segments_[j].second()]})
+        {
+            if (m >= 0 && W_[m] > 0) eta += 0.5*Weta[m]/W_[m];
+        }
+        eta_[j] = eta;
     }
 }
 
@@ -466,36 +515,78 @@ void Foam::bundleCloud::weigh
 void Foam::bundleCloud::react
 (
     const vectorField& uRel,
-    const List<symmTensor>& R
+    const List<symmTensor>& R,
+    const vectorField& p,
+    const boolList& held
 )
 {
     const scalarField& V = mesh_.V().field();
 
     // Drag and its power
     power_ = 0;
-    scalarField k(uRel.size(), Zero);
     forAll(uRel, j)
     {
         drag_[j] = eta_[j]*rest_[j]*(R[j] & uRel[j]);
         power_ += drag_[j] & uRel[j];
-        k[j] = eta_[j]*rest_[j]*cPar_;
     }
 
     reactionF_ = Zero;
     reactionK_ = 0;
-    if (twoWay_)
+    stiffness_ = Zero;
+    for (fourthMoment& B : moment_) B = fourthMoment();
+    if (!twoWay_)
     {
-        forAll(uRel, j)
+        return;
+    }
+
+    // Each segment's share at its nodes' nearest centres (half each, all
+    // at one where the other has no SMC in reach): the reaction, the
+    // implicit coefficient of a segment contact held, and the stretching
+    // resistance of its bundle as a rigid rod, eta cPar L^2/12 per length
+    // (the tension eta cPar D (L^2/4 - s^2)/2 averaged along it)
+    const label n = W_.size();
+    vectorField F(n, Zero);
+    scalarField K(n, Zero);
+    List<fourthMoment> B(n);
+    symmTensorField T(n, Zero);
+    forAll(segments_, j)
+    {
+        const label ma = nearest_[segments_[j].first()];
+        const label mb = nearest_[segments_[j].second()];
+        scalar fa = ma >= 0 && W_[ma] > 0 ? 0.5 : 0;
+        scalar fb = mb >= 0 && W_[mb] > 0 ? 0.5 : 0;
+        if (fa + fb <= 0) continue;
+        const scalar sum = fa + fb;
+        fa /= sum;
+        fb /= sum;
+        const scalar k = held[j] ? eta_[j]*rest_[j]*cPar_ : 0;
+        const scalar stretch = eta_[j]*rest_[j]*cPar_*sqr(length_[j])/12;
+        const label m2[2] = {ma, mb};
+        const scalar f2[2] = {fa, fb};
+        for (label e = 0; e < 2; ++e)
         {
-            if (W_[j] <= 0) continue;
-            for (label c = offset_[j]; c < offset_[j + 1]; ++c)
-            {
-                if (weights_[c] <= 0) continue;
-                const label i = cells_[c];
-                const scalar f = weights_[c]/(W_[j]*V[i]);
-                reactionF_[i] -= f*drag_[j];
-                reactionK_[i] += f*k[j];
-            }
+            if (f2[e] <= 0) continue;
+            F[m2[e]] += f2[e]*drag_[j];
+            K[m2[e]] += f2[e]*k;
+            B[m2[e]].add(p[j], f2[e]*stretch);
+            T[m2[e]] += f2[e]*stretch*cmptMag(sqr(p[j]));
+        }
+    }
+
+    // ... spread over the cells around each centre with the Gaussian
+    // weights, normalised: the matrix receives the opposite of the drag
+    forAll(W_, m)
+    {
+        if (W_[m] <= 0) continue;
+        for (label c = kernelOffset_[m]; c < kernelOffset_[m + 1]; ++c)
+        {
+            if (kernelWeights_[c] <= 0) continue;
+            const label i = kernelCells_[c];
+            const scalar f = kernelWeights_[c]/(W_[m]*V[i]);
+            reactionF_[i] -= f*F[m];
+            reactionK_[i] += f*K[m];
+            moment_[i].add(B[m], f);
+            stiffness_[i] += f*T[m];
         }
     }
 }
@@ -669,6 +760,7 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     cPar_(dict_.get<scalar>("dragParallel")),
     cPerp_(dict_.get<scalar>("dragNormal")),
     radius_(0),
+    cellReach_(0),
     power_(0),
     twoWay_(true),
     cpuTime_(0),
@@ -709,20 +801,32 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     // Search radius: the segment length or 1.5 cell sizes (a neighbourhood
     // the least squares can fit a gradient over), unless given
     scalar cell = 0;
+    cellReach_ = 0;
     const Vector<label>& D = mesh.geometricD();
     forAll(mesh.cells(), celli)
     {
         // (not reduced over the ranks: boundBox's default would)
-        const boundBox bb
+        const pointField pts
         (
-            mesh.cells()[celli].points(mesh.faces(), mesh.points()), false
+            mesh.cells()[celli].points(mesh.faces(), mesh.points())
         );
+        const boundBox bb(pts, false);
         for (direction a = 0; a < 3; ++a)
         {
             if (D[a] == 1) cell = max(cell, bb.span()[a]);
         }
+        for (const point& p : pts)
+        {
+            vector d(p - mesh.C()[celli]);
+            for (direction a = 0; a < 3; ++a)
+            {
+                if (D[a] != 1) d[a] = 0;
+            }
+            cellReach_ = max(cellReach_, mag(d));
+        }
     }
     reduce(cell, maxOp<scalar>());
+    reduce(cellReach_, maxOp<scalar>());
     radius_ = dict_.lookupOrDefault<scalar>
     (
         "radius",
@@ -733,6 +837,14 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     eta_.setSize(segments_.size(), Zero);
     reactionF_.setSize(mesh.nCells(), Zero);
     reactionK_.setSize(mesh.nCells(), Zero);
+    stiffness_.setSize(mesh.nCells(), Zero);
+    moment_.setSize(mesh.nCells());
+    stress0_.setSize(mesh.nCells(), Zero);
+    stabilisation_ = dict_.lookupOrDefault<scalar>("stabilisation", 1);
+    stabilisationIsotropic_ =
+        dict_.lookupOrDefault<scalar>("stabilisationIsotropic", 0.1);
+    stabilisationAcross_ =
+        dict_.lookupOrDefault<scalar>("stabilisationAcross", 0.001);
 
     Info<< "Bundles: " << size() << " bundles, " << segments_.size()
         << " segments from " << name << ", search radius " << radius_
@@ -785,28 +897,45 @@ void Foam::bundleCloud::move
 
     // Midpoint rule in the flow of the step (one set of fits for both)
     const cellFits fits(fitCells(U, alpha));
-    const vectorField v0(sample(fits, x_));
+    labelList nearest;
+    const vectorField v0(sample(fits, x_, nearest));
     const pointField xh(x_ + 0.5*dt*v0);
-    const vectorField vh(sample(fits, xh));
+    const vectorField vh(sample(fits, xh, nearest));
     split_[0] += timer.cpuTimeIncrement();
     pointField x(x_ + dt*vh);
     const Pair<scalar> molds(moldRange());
-    keepBetweenMolds(x, molds);
+
+    // Segments the molds or contact moved: held by them, not by the flow
+    boolList held(segments_.size(), false);
+    const scalar tiny = 1e-9*radius_;
+    auto hold = [&](const pointField& free)
+    {
+        forAll(segments_, s)
+        {
+            const label a = segments_[s].first(), b = segments_[s].second();
+            held[s] =
+                held[s]
+             || magSqr(x[a] - free[a]) > sqr(tiny)
+             || magSqr(x[b] - free[b]) > sqr(tiny);
+        }
+    };
+    {
+        const pointField free(x);
+        keepBetweenMolds(x, molds);
+        hold(free);
+    }
     project(x);
     split_[1] += timer.cpuTimeIncrement();
 
-    // The matrix around the segments' midpoint centres: their viscosity
-    // (contact mobilities, drag) and the weights of the reaction
-    pointField centres(segments_.size());
-    forAll(segments_, s)
-    {
-        centres[s] = 0.5*(xh[segments_[s].first()] + xh[segments_[s].second()]);
-    }
-    weigh(centres, alpha, mu);
+    // The matrix around the nodes' midpoint positions: the segments'
+    // viscosity (contact mobilities, drag) and the weights of the reaction
+    weigh(fits.C, nearest, alpha, mu);
     split_[3] += timer.cpuTimeIncrement();
     if (contact_.valid())
     {
+        const pointField free(x);
         touch(x, dt, molds);
+        hold(free);
     }
     split_[2] += timer.cpuTimeIncrement();
 
@@ -816,14 +945,20 @@ void Foam::bundleCloud::move
     // the matrix
     vectorField uRel(segments_.size());
     List<symmTensor> R(segments_.size());
+    vectorField p(segments_.size());
     forAll(segments_, s)
     {
         const label a = segments_[s].first(), b = segments_[s].second();
         const vector vs(0.5*(x[a] + x[b] - x_[a] - x_[b])/dt);
         uRel[s] = 0.5*(vh[a] + vh[b]) - vs;
-        R[s] = resistance(normalised(x[b] - x[a]));
+        p[s] = normalised(x[b] - x[a]);
+        R[s] = resistance(p[s]);
     }
-    react(uRel, R);
+    react(uRel, R, p, held);
+    if (twoWay_)
+    {
+        stress0_ = stress(fvc::grad(U))().primitiveField();
+    }
     split_[3] += timer.cpuTimeIncrement();
 
     x_.transfer(x);
@@ -837,28 +972,97 @@ Foam::vector Foam::bundleCloud::totalDrag() const
 }
 
 
-Foam::tmp<Foam::fvVectorMatrix>
-Foam::bundleCloud::reaction(const volVectorField& U) const
+Foam::tmp<Foam::volSymmTensorField>
+Foam::bundleCloud::stress(const volTensorField& gradU) const
 {
-    volScalarField::Internal K
+    tmp<volSymmTensorField> tsigma
     (
-        IOobject("bundleK", mesh_.time().timeName(), mesh_),
-        mesh_,
-        dimensionedScalar(dimDensity/dimTime, Zero)
+        new volSymmTensorField
+        (
+            IOobject("bundleStress", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedSymmTensor(dimPressure, Zero),
+            zeroGradientFvPatchField<symmTensor>::typeName
+        )
     );
+    symmTensorField& sigma = tsigma.ref().primitiveFieldRef();
+    forAll(sigma, celli)
+    {
+        sigma[celli] = moment_[celli] && symm(gradU[celli]);
+    }
+    tsigma.ref().correctBoundaryConditions();
+    return tsigma;
+}
+
+
+Foam::tmp<Foam::fvVectorMatrix> Foam::bundleCloud::reaction
+(
+    const volVectorField& U,
+    const volTensorField& gradU
+) const
+{
     volVectorField::Internal F
     (
         IOobject("bundleF", mesh_.time().timeName(), mesh_),
         mesh_,
         dimensionedVector(dimForce/dimVolume, Zero)
     );
-    K.field() = reactionK_;
     F.field() = reactionF_;
+    volScalarField::Internal K
+    (
+        IOobject("bundleK", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedScalar(dimDensity/dimTime, Zero)
+    );
+    K.field() = reactionK_;
 
-    // -K (U - U^n) + F
+    // The drag was that of the flow the bundles moved through; what the
+    // flow changes since then changes the bundles' tension with it, as a
+    // rigid rod's would (the implicit -K (U - U^n) that stood for it held
+    // the matrix to its last velocity: the tiny strip's full population
+    // pushed with less force than the matrix alone). Stabilised like the
+    // orientation tensor's fiber stress by both-sides diffusion, here
+    // diagonal: only the face-normal part of a laplacian is implicit, so
+    // each direction takes the Gershgorin bound of sum w eta cPar l L^2/12
+    // |p p| (which bounds B), times 1 + stabilisationIsotropic. Planar
+    // bundles so leave the shear across the gap alone, which they do not
+    // resist (a scalar 0.1 tr(S) there held the outer iterations at their
+    // cap); tilted ones resist it as much as they couple it (without,
+    // the 75 % trial diverged at 0.2 s).
+    volSymmTensorField dSigma(stress(gradU));
+    dSigma.primitiveFieldRef() -= stress0_;
+    dSigma.correctBoundaryConditions();
+    volSymmTensorField G
+    (
+        IOobject("bundleDiffusivity", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedSymmTensor(dimDynamicViscosity, Zero),
+        zeroGradientFvPatchField<symmTensor>::typeName
+    );
+    forAll(stiffness_, celli)
+    {
+        const symmTensor& T = stiffness_[celli];
+        G[celli] =
+            stabilisation_
+           *(
+                (1 + stabilisationIsotropic_)
+               *symmTensor
+                (
+                    T.xx() + T.xy() + T.xz(), 0, 0,
+                    T.yy() + T.xy() + T.yz(), 0,
+                    T.zz() + T.xz() + T.yz()
+                )
+              + stabilisationAcross_*tr(T)*symmTensor::I
+            );
+    }
+    G.correctBoundaryConditions();
+
     tmp<fvVectorMatrix> tEqn(new fvVectorMatrix(U, dimForce));
+    tEqn.ref() += F;
     tEqn.ref() -= fvm::Sp(K, U);
-    tEqn.ref() += F + K*U.oldTime()();
+    tEqn.ref() += K*U.oldTime()();
+    tEqn.ref() += fvc::div(dSigma);
+    tEqn.ref() += fvm::laplacian(G, U) - fvc::laplacian(G, U);
     return tEqn;
 }
 

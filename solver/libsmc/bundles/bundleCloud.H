@@ -30,19 +30,29 @@ Description
 
     Drag on segment j: F_j = eta l_j [cPar p p + cPerp (I - p p)].(u_j - v_j),
     u_j the matrix velocity at the segment centre, v_j the segment's own,
-    eta the Gaussian-weighted matrix viscosity there; slender-body
-    coefficients cPar = 2 pi/(ln 2r - 0.807), cPerp = 4 pi/(ln 2r + 0.193).
-    In the stiff-drag limit the drag is the force that keeps a chain
-    inextensible against the matrix (tension in a stretching flow).
+    eta the Gaussian-weighted matrix viscosity at its nodes' nearest cell
+    centres; slender-body coefficients cPar = 2 pi/(ln 2r - 0.807),
+    cPerp = 4 pi/(ln 2r + 0.193). In the stiff-drag limit the drag is the
+    force that keeps a chain inextensible against the matrix (tension in a
+    stretching flow).
 
     Two-way coupling (coupling twoWay, the default): the reaction -F_j acts
-    on the matrix, spread over the cells around the segment centre with
-    the same Gaussian weights (normalised, so the matrix receives exactly
-    the opposite of the total drag). reaction() gives it for the next step,
-    semi-implicit: -K (U - U^n) - sum_j w_ij F_j/V_i with
-    K_i = sum_j w_ij eta_j l_j cPar/V_i, the drag's isotropic lower bound
-    (R >= cPar I), so that a matrix velocity that moves towards the
-    bundles' own sees the drag fall as it would.
+    on the matrix, half from each node's nearest cell centre, spread over
+    the cells around it with the same Gaussian weights (normalised, so the
+    matrix receives exactly the opposite of the total drag; the weights are
+    between cell centres, once per step, not per segment). reaction()
+    gives it for the next step: F + div(B:D(U) - B:D(U^n)), the drag of the
+    flow the bundles moved through plus what the flow's change since then
+    changes in their tension. B = sum_j w_ij eta_j l_j cPar L_j^2/12
+    p_j p_j p_j p_j/V_i is the bundles' own fourth moment (L_j the bundle's
+    length; the tension of a rigid rod in extension averaged along it).
+    It is taken within the outer iterations with both-sides diffusion
+    stabilisation, diagonal, each direction a the Gershgorin bound
+    sum_b T_ab of T = sum_j w_ij eta_j l_j cPar L_j^2/12 |p_j p_j|/V_i
+    (which bounds B: (p.grad(u).p)^2 <= |grad(u).p|^2), times
+    stabilisation (1 + stabilisationIsotropic). A segment that the molds or contact
+    moved keeps the implicit -K (U - U^n), K_i = sum_j w_ij eta_j l_j
+    cPar/V_i: held by them, it does not follow the flow.
 
     Contact (contact yes in bundleProperties): bundleContact, a normal
     penalty against penetration and lubrication across the matrix film
@@ -57,9 +67,12 @@ Description
 
     The neighbour search is an indexedOctree of the cell centres,
     O((N + n) log N) for N cells and n points, kept as Verlet lists: every
-    point remembers the cells within radius + skin of where it was, and is
+    point remembers the cells within reach + skin of where it was, and is
     searched again only once it (or the closing mesh) has moved by more than
-    skin/2; in between its neighbours are those of the list within radius.
+    skin/2; in between its neighbours are those of the list within reach.
+    The reach is the radius for the cell centres' fits and the largest
+    distance of a cell's points from its centre for the nodes' nearest
+    centre (a node in a cell is that close to the cell's centre).
 
 SourceFiles
     bundleCloud.C
@@ -77,6 +90,7 @@ SourceFiles
 #include "treeDataPoint.H"
 #include "bundleContact.H"
 #include "FixedList.H"
+#include "fourthMoment.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -106,12 +120,17 @@ class bundleCloud
         List<labelPair> segments_;
         scalarField rest_;
 
+        //- Rest length of each segment's bundle (m)
+        scalarField length_;
+
         //- Slender-body drag coefficients along and across a segment
         scalar cPar_;
         scalar cPerp_;
 
-        //- Search radius (m)
+        //- Search radius (m) and the farthest a cell's points are from its
+        //  centre (m; the nearest centre of a point in the mesh is closer)
         scalar radius_;
+        scalar cellReach_;
 
         //- Drag of each segment in the last step (N) and its power
         //  F_j.(u_j - v_j) summed over the segments (W)
@@ -119,20 +138,39 @@ class bundleCloud
         scalar power_;
 
         //- Reaction on the matrix: the drag's reaction per unit volume
-        //  (N/m^3) and the implicit coefficient (kg/m^3/s) per cell
+        //  (N/m^3) and the implicit coefficient of the segments contact
+        //  held (kg/m^3/s) per cell
         bool twoWay_;
         vectorField reactionF_;
         scalarField reactionK_;
 
-        //- Matrix viscosity at the segment centres of the last step (Pa s)
+        //- The bundles' stretching resistance per cell: the fourth moment
+        //  B = sum w eta cPar l L^2/12 p p p p/V of the segments around (a
+        //  rigid rod's tension in extension; Pa s), the same sum of
+        //  |p p| (component by component), B's stress B:D in the flow the
+        //  bundles moved through (Pa), and the both-sides diffusion's
+        //  factor and margin
+        List<fourthMoment> moment_;
+        symmTensorField stiffness_;
+        symmTensorField stress0_;
+        scalar stabilisation_;
+        scalar stabilisationIsotropic_;
+        scalar stabilisationAcross_;
+
+        //- Matrix viscosity at the segments of the last step (Pa s)
         scalarField eta_;
 
-        //- Gaussian weights of the cells around each segment centre: the
-        //  candidates of segment j are cells_[offset_[j] .. offset_[j+1]),
-        //  weight w (zero outside the radius), summed over all ranks W
-        labelList offset_;
-        labelList cells_;
-        scalarField weights_;
+        //- Nearest cell centre (of all ranks) of every node at the step's
+        //  midpoint positions
+        labelList nearest_;
+
+        //- Gaussian weights between the cell centres of all ranks and this
+        //  rank's cells: those of centre m are kernelCells_[kernelOffset_[m]
+        //  .. kernelOffset_[m+1]) with weight kernelWeights_ (zero outside
+        //  the radius), summed over all ranks W_
+        labelList kernelOffset_;
+        labelList kernelCells_;
+        scalarField kernelWeights_;
         scalarField W_;
 
         //- Contact between bundles (null without)
@@ -152,13 +190,16 @@ class bundleCloud
 
         //- Skin of the lists (m), of the nodes and of the segment centres
         scalar skin_;
-        mutable neighbourList nodeList_;
-        mutable neighbourList centreList_;
         mutable neighbourList cellList_;
 
-        //- Searches of the octree (points re-listed) and list uses so far
+        //- Nearest cell centre of each node at its last sampling
+        mutable labelList last_;
+
+        //- Searches of the octree (points re-listed, nodes' nearest centres
+        //  found afresh) and list uses or walks so far
         mutable label searches_;
         mutable label reuses_;
+
 
         //- CPU seconds in move(): sampling the matrix velocity, restoring
         //  the lengths, contact, drag and reaction
@@ -194,6 +235,7 @@ class bundleCloud
             pointField C;
             vectorField a;
             tensorField g;
+            labelListList around;
         };
 
         cellFits fitCells
@@ -207,19 +249,21 @@ class bundleCloud
         tmp<vectorField> sample
         (
             const cellFits& fits,
-            const pointField& pts
+            const pointField& pts,
+            labelList& nearest
         ) const;
 
         //- The cell centres of all ranks, in the empty directions' mid-plane
         tmp<pointField> globalCentres() const;
 
         //- Bring the Verlet list of the (in-plane) points q among the
-        //  centres up to date
+        //  centres up to date: the centres within reach + skin
         void update
         (
             const pointField& q,
             neighbourList& list,
-            const pointField& centres
+            const pointField& centres,
+            const scalar reach
         ) const;
 
         //- Restore the segment lengths; returns the largest relative error
@@ -235,21 +279,27 @@ class bundleCloud
         //  mesh does not resolve (empty)
         tmp<pointField> inPlane(const pointField& pts) const;
 
-        //- Gaussian weights of the cells around the segment centres and
-        //  the matrix viscosity there (weighted mean, summed over all ranks)
+        //- Gaussian weights between the cell centres of all ranks and this
+        //  rank's cells, and the matrix viscosity of the segments: the
+        //  weighted means at their nodes' nearest centres
         void weigh
         (
             const pointField& centres,
+            const labelList& nearest,
             const volScalarField& alpha,
             const volScalarField& mu
         );
 
         //- Drag of the segments from their velocities relative to the
-        //  matrix; with twoWay its reaction spread with weigh()'s weights
+        //  matrix; with twoWay its reaction, the bundles' stretching moment
+        //  and the held segments' implicit coefficient, from the nodes'
+        //  nearest centres spread with weigh()'s weights
         void react
         (
             const vectorField& uRel,
-            const List<symmTensor>& R
+            const List<symmTensor>& R,
+            const vectorField& p,
+            const boolList& held
         );
 
         //- Where the nodes may be in z: between the molds (the mesh's z
@@ -332,9 +382,21 @@ public:
             return twoWay_;
         }
 
+        //- The bundles' stretching stress for the velocity gradient gradU
+        //  ((gradU)_ij = dU_j/dx_i): B:D with the bundles' own fourth
+        //  moment B (isotropic part included: the drag has it, and the
+        //  compacting SMC's pressure does not take it up; without it the
+        //  tiny strip's force oscillated from step to step)
+        tmp<volSymmTensorField> stress(const volTensorField& gradU) const;
+
         //- Momentum source of the bundles on the matrix for the coming
-        //  step (zero when one-way): -K (U - U.oldTime()) + F
-        tmp<fvVectorMatrix> reaction(const volVectorField& U) const;
+        //  step (zero when one-way), gradU = fvc::grad(U) of the iterate:
+        //  F + div(stress(gradU) - stress0) + both-sides diffusion
+        tmp<fvVectorMatrix> reaction
+        (
+            const volVectorField& U,
+            const volTensorField& gradU
+        ) const;
 
         //- Total force of reaction() at U = U.oldTime() (N): the opposite
         //  of totalDrag() where the bundles lie in the SMC
