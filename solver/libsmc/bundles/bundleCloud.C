@@ -561,8 +561,9 @@ void Foam::bundleCloud::react
         fb /= sum;
         const scalar k = held[j] ? eta_[j]*rest_[j]*cPar_ : 0;
         const scalar stretch = eta_[j]*rest_[j]*cPar_*sqr(length_[j])/12;
+        // (both nodes at one centre: one deposit)
         const label m2[2] = {ma, mb};
-        const scalar f2[2] = {fa, fb};
+        const scalar f2[2] = {ma == mb ? scalar(1) : fa, ma == mb ? scalar(0) : fb};
         for (label e = 0; e < 2; ++e)
         {
             if (f2[e] <= 0) continue;
