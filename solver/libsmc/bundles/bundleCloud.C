@@ -502,8 +502,12 @@ void Foam::bundleCloud::weigh
     nearest_ = nearest;
     forAll(segments_, j)
     {
+        const label ends[2] =
+        {
+            nearest[segments_[j].first()], nearest[segments_[j].second()]
+        };
         scalar eta = 0;
-        for (const label m : {nearest[segments_[j].first()], nearest[segments_[j].second()]})
+        for (const label m : ends)
         {
             if (m >= 0 && W_[m] > 0) eta += 0.5*Weta[m]/W_[m];
         }
@@ -563,7 +567,11 @@ void Foam::bundleCloud::react
         const scalar stretch = eta_[j]*rest_[j]*cPar_*sqr(length_[j])/12;
         // (both nodes at one centre: one deposit)
         const label m2[2] = {ma, mb};
-        const scalar f2[2] = {ma == mb ? scalar(1) : fa, ma == mb ? scalar(0) : fb};
+        const scalar f2[2] =
+        {
+            ma == mb ? scalar(1) : fa,
+            ma == mb ? scalar(0) : fb
+        };
         for (label e = 0; e < 2; ++e)
         {
             if (f2[e] <= 0) continue;

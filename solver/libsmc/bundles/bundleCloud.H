@@ -197,8 +197,9 @@ class bundleCloud
 
         //- Searches of the octree (points re-listed, nodes' nearest centres
         //  found afresh) and list uses or walks so far
-        mutable label searches_;
-        mutable label reuses_;
+        //  (counted in scalars: a long run exceeds a 32-bit label)
+        mutable scalar searches_;
+        mutable scalar reuses_;
 
 
         //- CPU seconds in move(): sampling the matrix velocity, restoring
@@ -453,7 +454,7 @@ public:
         //- Fraction of the point neighbourhoods taken from the lists
         scalar reuseFraction() const
         {
-            return reuses_/max(scalar(searches_ + reuses_), scalar(1));
+            return reuses_/max(searches_ + reuses_, scalar(1));
         }
 
         //- Write <time>/bundles.csv and VTK/bundles_<timeIndex>.vtk (master)

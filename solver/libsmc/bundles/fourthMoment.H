@@ -90,9 +90,11 @@ public:
             {
                 for (label l = 0; l < 3; ++l)
                 {
+                    // D_kl of a symmTensor (xx xy xz yy yz zz)
+                    const label a = min(k, l), b = max(k, l);
                     sum +=
                         component(ij[m][0], ij[m][1], k, l)
-                       *D.component(k <= l ? 3*k + l - k*(k + 1)/2 : 3*l + k - l*(l + 1)/2);
+                       *D.component(3*a + b - a*(a + 1)/2);
                 }
             }
             s.component(m) = sum;
