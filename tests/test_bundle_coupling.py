@@ -238,3 +238,27 @@ def test_two_way_bundles_stiffen_a_compacting_charge(compacting):
     assert ratio.min() > 0.98
     assert ratio[-1] > 1.05
     assert np.all(np.diff(bundles["F"]) > 0)
+
+
+def test_resumed_bundles_continue_the_coupling(tmp_path):
+    """A run with two-way bundles stopped at 5 ms and resumed gives the force of the
+    uninterrupted run: the last step's reaction comes back from <time>/bundleF etc. (without
+    it the resumed run's first step has no bundle reaction: 1.8 % low at 10 ms)."""
+    sets = ["bundles.seed=1", "bundles.contact=false", "numerics.foam.write_interval=5 ms"]
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    build_case(load_case(CASE, [*sets, "output.max_time=10 ms"]), whole)
+    build_case(load_case(CASE, [*sets, "output.max_time=5 ms"]), part)
+    run_case(whole, progress=False)
+    run_case(part, progress=False)
+    assert (part / "0.005" / "bundleF").is_file()
+    cd = part / "system" / "controlDict"
+    cd.write_text(cd.read_text().replace("endTime         0.005;", "endTime         0.01;"))
+    run_case(part, resume=True, progress=False)
+    a = read_press_dat(whole / "postProcessing" / "press.dat")
+    b = read_press_dat(part / "postProcessing" / "press.dat")
+    assert b["t"][-1] == pytest.approx(0.01) and "last step's reaction read" in (
+        part / "log.smcFoam").read_text()
+    err = b["F"][-1] / a["F"][-1] - 1
+    print(f"\nresumed at 5 ms against the whole run, two-way bundles: force at 10 ms {err:+.2%}")
+    # the resumed run takes other steps after the restart (the coupling's step dependence)
+    assert abs(err) < 0.01

@@ -855,6 +855,11 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     stabilisationAcross_ =
         dict_.lookupOrDefault<scalar>("stabilisationAcross", 0.001);
 
+    if (twoWay_)
+    {
+        readCoupling();
+    }
+
     Info<< "Bundles: " << size() << " bundles, " << segments_.size()
         << " segments from " << name << ", search radius " << radius_
         << " m, " << coupling << " coupling";
@@ -1082,8 +1087,74 @@ Foam::vector Foam::bundleCloud::totalReaction() const
 }
 
 
+void Foam::bundleCloud::writeCoupling() const
+{
+    // The last step's reaction, for a restart to continue it exactly: the
+    // drag's reaction, the held segments' coefficient, the stretching
+    // resistance, its stress and the fourth moment (as 9 + 6 components)
+    const word t(mesh_.time().timeName());
+    auto io = [&](const word& name)
+    {
+        return IOobject(name, t, mesh_, IOobject::NO_READ, IOobject::NO_WRITE);
+    };
+    volVectorField F(io("bundleF"), mesh_, dimensionedVector(dimForce/dimVolume, Zero));
+    F.primitiveFieldRef() = reactionF_;
+    volScalarField K(io("bundleK"), mesh_, dimensionedScalar(dimDensity/dimTime, Zero));
+    K.primitiveFieldRef() = reactionK_;
+    volSymmTensorField T(io("bundleT"), mesh_, dimensionedSymmTensor(dimDynamicViscosity, Zero));
+    T.primitiveFieldRef() = stiffness_;
+    volSymmTensorField S0(io("bundleStress0"), mesh_, dimensionedSymmTensor(dimPressure, Zero));
+    S0.primitiveFieldRef() = stress0_;
+    volTensorField Ba(io("bundleBa"), mesh_, dimensionedTensor(dimDynamicViscosity, Zero));
+    volSymmTensorField Bb(io("bundleBb"), mesh_, dimensionedSymmTensor(dimDynamicViscosity, Zero));
+    forAll(moment_, i)
+    {
+        const FixedList<scalar, 15>& c = moment_[i].components();
+        for (direction k = 0; k < 9; ++k) Ba[i].component(k) = c[k];
+        for (direction k = 0; k < 6; ++k) Bb[i].component(k) = c[9 + k];
+    }
+    F.write();
+    K.write();
+    T.write();
+    S0.write();
+    Ba.write();
+    Bb.write();
+}
+
+
+void Foam::bundleCloud::readCoupling()
+{
+    const word t(mesh_.time().timeName());
+    auto io = [&](const word& name)
+    {
+        return IOobject(name, t, mesh_, IOobject::MUST_READ, IOobject::NO_WRITE);
+    };
+    if (!io("bundleF").typeHeaderOk<volVectorField>(true))
+    {
+        return;
+    }
+    reactionF_ = volVectorField(io("bundleF"), mesh_).primitiveField();
+    reactionK_ = volScalarField(io("bundleK"), mesh_).primitiveField();
+    stiffness_ = volSymmTensorField(io("bundleT"), mesh_).primitiveField();
+    stress0_ = volSymmTensorField(io("bundleStress0"), mesh_).primitiveField();
+    const volTensorField Ba(io("bundleBa"), mesh_);
+    const volSymmTensorField Bb(io("bundleBb"), mesh_);
+    forAll(moment_, i)
+    {
+        FixedList<scalar, 15>& c = moment_[i].components();
+        for (direction k = 0; k < 9; ++k) c[k] = Ba[i].component(k);
+        for (direction k = 0; k < 6; ++k) c[9 + k] = Bb[i].component(k);
+    }
+    Info<< "Bundles: the last step's reaction read from " << t << nl;
+}
+
+
 void Foam::bundleCloud::write() const
 {
+    if (twoWay_)
+    {
+        writeCoupling();
+    }
     if (!Pstream::master())
     {
         return;

@@ -318,6 +318,12 @@ class bundleCloud
         //  inverse of half the drag resistance of its segments at x
         List<symmTensor> nodeMobility(const pointField& x) const;
 
+        //- Write and read the last step's reaction (fields bundleF, bundleK,
+        //  bundleT, bundleStress0, bundleBa, bundleBb of the time), so a
+        //  restart continues the coupling
+        void writeCoupling() const;
+        void readCoupling();
+
         //- Contact over the step from x_ to x: lubrication, then the
         //  normal penalty alternating with the lengths
         void touch
@@ -458,6 +464,7 @@ public:
         }
 
         //- Write <time>/bundles.csv and VTK/bundles_<timeIndex>.vtk (master)
+        //  and, two-way, the last step's reaction (every rank)
         void write() const;
 };
 

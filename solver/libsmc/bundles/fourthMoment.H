@@ -44,6 +44,17 @@ public:
         c_ = scalar(0);
     }
 
+    //- The 15 components (powers of x, y, z: 400, 310, 301, 220, ...)
+    const FixedList<scalar, 15>& components() const
+    {
+        return c_;
+    }
+
+    FixedList<scalar, 15>& components()
+    {
+        return c_;
+    }
+
     //- Add w p p p p
     void add(const vector& p, const scalar w)
     {
