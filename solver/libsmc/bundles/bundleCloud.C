@@ -116,8 +116,7 @@ void Foam::bundleCloud::update
 (
     const pointField& q,
     neighbourList& list,
-    const pointField& centres,
-    const scalar reach
+    const pointField& centres
 ) const
 {
     // Where a point or the closing mesh moved by half the skin, the list
@@ -132,7 +131,7 @@ void Foam::bundleCloud::update
         list.span = span;
     }
     autoPtr<indexedOctree<treeDataPoint>> search;
-    const scalar reach2 = sqr(reach + skin_);
+    const scalar reach2 = sqr(radius_ + skin_);
     forAll(q, j)
     {
         if (all || magSqr(q[j] - list.at[j]) > sqr(0.5*skin_))
@@ -176,7 +175,7 @@ void Foam::bundleCloud::fit
     const label n = pts.size();
 
     const pointField q(inPlane(pts));
-    update(q, list, C, radius_);
+    update(q, list, C);
     autoPtr<indexedOctree<treeDataPoint>> cells;
 
     scalarField r(n, radius_);
@@ -499,7 +498,6 @@ void Foam::bundleCloud::weigh
 
     // A segment takes the matrix of its nodes' nearest centres, half each
     // (one with no SMC in reach feels none)
-    nearest_ = nearest;
     forAll(segments_, j)
     {
         const label ends[2] =
@@ -521,6 +519,7 @@ void Foam::bundleCloud::react
     const vectorField& uRel,
     const List<symmTensor>& R,
     const vectorField& p,
+    const labelList& nearest,
     const boolList& held
 )
 {
@@ -555,30 +554,24 @@ void Foam::bundleCloud::react
     symmTensorField T(n, Zero);
     forAll(segments_, j)
     {
-        const label ma = nearest_[segments_[j].first()];
-        const label mb = nearest_[segments_[j].second()];
-        scalar fa = ma >= 0 && W_[ma] > 0 ? 0.5 : 0;
-        scalar fb = mb >= 0 && W_[mb] > 0 ? 0.5 : 0;
-        if (fa + fb <= 0) continue;
-        const scalar sum = fa + fb;
-        fa /= sum;
-        fb /= sum;
+        // the centres with SMC in reach, once each
+        const label ma = nearest[segments_[j].first()];
+        const label mb = nearest[segments_[j].second()];
+        label m2[2], shares = 0;
+        for (const label m : {ma, mb == ma ? label(-1) : mb})
+        {
+            if (m >= 0 && W_[m] > 0) m2[shares++] = m;
+        }
+        if (!shares) continue;
+        const scalar f = 1.0/shares;
         const scalar k = held[j] ? eta_[j]*rest_[j]*cPar_ : 0;
         const scalar stretch = eta_[j]*rest_[j]*cPar_*sqr(length_[j])/12;
-        // (both nodes at one centre: one deposit)
-        const label m2[2] = {ma, mb};
-        const scalar f2[2] =
+        for (label e = 0; e < shares; ++e)
         {
-            ma == mb ? scalar(1) : fa,
-            ma == mb ? scalar(0) : fb
-        };
-        for (label e = 0; e < 2; ++e)
-        {
-            if (f2[e] <= 0) continue;
-            F[m2[e]] += f2[e]*drag_[j];
-            K[m2[e]] += f2[e]*k;
-            B[m2[e]].add(p[j], f2[e]*stretch);
-            T[m2[e]] += f2[e]*stretch*cmptMag(sqr(p[j]));
+            F[m2[e]] += f*drag_[j];
+            K[m2[e]] += f*k;
+            B[m2[e]].add(p[j], f*stretch);
+            T[m2[e]] += f*stretch*cmptMag(sqr(p[j]));
         }
     }
 
@@ -968,7 +961,7 @@ void Foam::bundleCloud::move
         p[s] = normalised(x[b] - x[a]);
         R[s] = resistance(p[s]);
     }
-    react(uRel, R, p, held);
+    react(uRel, R, p, nearest, held);
     if (twoWay_)
     {
         stress0_ = stress(fvc::grad(U))().primitiveField();
@@ -1097,16 +1090,26 @@ void Foam::bundleCloud::writeCoupling() const
     {
         return IOobject(name, t, mesh_, IOobject::NO_READ, IOobject::NO_WRITE);
     };
-    volVectorField F(io("bundleF"), mesh_, dimensionedVector(dimForce/dimVolume, Zero));
+    const dimensionSet dimB(dimDynamicViscosity);
+    volVectorField F
+    (
+        io("bundleF"), mesh_, dimensionedVector(dimForce/dimVolume, Zero)
+    );
+    volScalarField K
+    (
+        io("bundleK"), mesh_, dimensionedScalar(dimDensity/dimTime, Zero)
+    );
+    volSymmTensorField T(io("bundleT"), mesh_, dimensionedSymmTensor(dimB, Zero));
+    volSymmTensorField S0
+    (
+        io("bundleStress0"), mesh_, dimensionedSymmTensor(dimPressure, Zero)
+    );
+    volTensorField Ba(io("bundleBa"), mesh_, dimensionedTensor(dimB, Zero));
+    volSymmTensorField Bb(io("bundleBb"), mesh_, dimensionedSymmTensor(dimB, Zero));
     F.primitiveFieldRef() = reactionF_;
-    volScalarField K(io("bundleK"), mesh_, dimensionedScalar(dimDensity/dimTime, Zero));
     K.primitiveFieldRef() = reactionK_;
-    volSymmTensorField T(io("bundleT"), mesh_, dimensionedSymmTensor(dimDynamicViscosity, Zero));
     T.primitiveFieldRef() = stiffness_;
-    volSymmTensorField S0(io("bundleStress0"), mesh_, dimensionedSymmTensor(dimPressure, Zero));
     S0.primitiveFieldRef() = stress0_;
-    volTensorField Ba(io("bundleBa"), mesh_, dimensionedTensor(dimDynamicViscosity, Zero));
-    volSymmTensorField Bb(io("bundleBb"), mesh_, dimensionedSymmTensor(dimDynamicViscosity, Zero));
     forAll(moment_, i)
     {
         const FixedList<scalar, 15>& c = moment_[i].components();

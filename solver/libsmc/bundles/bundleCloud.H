@@ -65,14 +65,14 @@ Description
     move the bundles identically, so bundles cross processor boundaries
     freely and a decomposed run moves them as the serial one does.
 
-    The neighbour search is an indexedOctree of the cell centres,
-    O((N + n) log N) for N cells and n points, kept as Verlet lists: every
-    point remembers the cells within reach + skin of where it was, and is
-    searched again only once it (or the closing mesh) has moved by more than
-    skin/2; in between its neighbours are those of the list within reach.
-    The reach is the radius for the cell centres' fits and the largest
-    distance of a cell's points from its centre for the nodes' nearest
-    centre (a node in a cell is that close to the cell's centre).
+    The cell centres' neighbourhoods (the fits, the reaction's weights) come
+    from an indexedOctree, O(N log N) for N cells, kept as Verlet lists:
+    every centre remembers the cells within radius + skin of where it was,
+    and is searched again only once it (or the closing mesh) has moved by
+    more than skin/2. A node finds its nearest centre by a walk from the
+    last one over the centres within twice the largest distance of a
+    cell's points from its centre (the octree where the walk ends farther
+    than that: a first step, a node out of the mesh).
 
 SourceFiles
     bundleCloud.C
@@ -138,8 +138,8 @@ class bundleCloud
         scalar power_;
 
         //- Reaction on the matrix: the drag's reaction per unit volume
-        //  (N/m^3) and the implicit coefficient of the segments contact
-        //  held (kg/m^3/s) per cell
+        //  (N/m^3) and the implicit coefficient of the segments the molds
+        //  or contact held (kg/m^3/s) per cell
         bool twoWay_;
         vectorField reactionF_;
         scalarField reactionK_;
@@ -159,10 +159,6 @@ class bundleCloud
 
         //- Matrix viscosity at the segments of the last step (Pa s)
         scalarField eta_;
-
-        //- Nearest cell centre (of all ranks) of every node at the step's
-        //  midpoint positions
-        labelList nearest_;
 
         //- Gaussian weights between the cell centres of all ranks and this
         //  rank's cells: those of centre m are kernelCells_[kernelOffset_[m]
@@ -188,7 +184,7 @@ class bundleCloud
             scalar span = -1;
         };
 
-        //- Skin of the lists (m), of the nodes and of the segment centres
+        //- Skin of the lists (m)
         scalar skin_;
         mutable neighbourList cellList_;
 
@@ -258,13 +254,12 @@ class bundleCloud
         tmp<pointField> globalCentres() const;
 
         //- Bring the Verlet list of the (in-plane) points q among the
-        //  centres up to date: the centres within reach + skin
+        //  centres up to date: the centres within radius + skin
         void update
         (
             const pointField& q,
             neighbourList& list,
-            const pointField& centres,
-            const scalar reach
+            const pointField& centres
         ) const;
 
         //- Restore the segment lengths; returns the largest relative error
@@ -300,6 +295,7 @@ class bundleCloud
             const vectorField& uRel,
             const List<symmTensor>& R,
             const vectorField& p,
+            const labelList& nearest,
             const boolList& held
         );
 

@@ -24,9 +24,9 @@ namespace Foam
 
 class fourthMoment
 {
-    //- Component of each multiset {i, j, k, l}: the powers (a, b, c) of
-    //  x, y, z with a + b + c = 4, in the order of powers() below
-    static label index(const label a, const label b, const label c)
+    //- Component of the multiset {i, j, k, l} with the powers a of x and
+    //  b of y (4 - a - b of z), in the order add() fills them
+    static label index(const label a, const label b)
     {
         // a from 4 down to 0; within, b from 4 - a down to 0
         label i = 0;
@@ -86,7 +86,7 @@ public:
     {
         label n[3] = {0, 0, 0};
         ++n[i]; ++n[j]; ++n[k]; ++n[l];
-        return c_[index(n[0], n[1], n[2])];
+        return c_[index(n[0], n[1])];
     }
 
     //- (B:D)_ij = B_ijkl D_kl
