@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from foamsmc.bundles import generate
+from foamsmc.bundles.generation import z_order
 from foamsmc.cli import main
 from foamsmc.config.case import load_case
 from foamsmc.errors import InputError
@@ -70,6 +71,25 @@ def test_sheets_tags_and_seed(population):
     assert np.array_equal(again.nodes, b.nodes) and np.array_equal(again.start, b.start)
     other = generate(*STACK, **CARD, sheets=4, tagged=[2], seed=4)
     assert not np.array_equal(other.nodes[:10], b.nodes[:10])
+
+
+def test_bundles_in_z_order(population):
+    """A 4 x 4 grid in Morton order (x the lowest bit), and a population ordered so that
+    bundles next in the list are neighbours: their centres a few segments apart, against
+    ~70 mm for two bundles drawn at random in the 200 mm x 50 mm stack."""
+    grid = np.array([(i, j) for j in range(4) for i in range(4)], dtype=float)
+    order = z_order(grid, 1.0)
+    assert list(order) == [0, 1, 4, 5, 2, 3, 6, 7, 8, 9, 12, 13, 10, 11, 14, 15]
+    b = population
+    centres = np.array([b.nodes[b.start[k]:b.start[k + 1]].mean(axis=0)
+                        for k in range(b.count)])
+    step = np.linalg.norm(np.diff(centres[:, :2], axis=0), axis=1)
+    shuffled = np.linalg.norm(np.diff(np.random.default_rng(0).permutation(centres)[:, :2],
+                                      axis=0), axis=1)
+    print(f"\nnext bundle's centre: median {np.median(step) * 1e3:.2f} mm in z order, "
+          f"{np.median(shuffled) * 1e3:.1f} mm at random")
+    assert np.median(step) < 2 * CARD["segment_length"]
+    assert np.median(shuffled) > 20 * np.median(step)
 
 
 def test_full_population_of_the_75_percent_strip():

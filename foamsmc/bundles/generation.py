@@ -6,7 +6,10 @@ bundle's equivalent radius) with planar-isotropic directions.  Their centres are
 uniformly over the stack extended by l/2 in x and y, and the segments whose midpoints fall
 outside the stack are removed: a straight chain cut by a box stays one piece, shorter at the
 edges, and the line density inside the stack is uniform.  Bundles are drawn until the kept
-segments reach the fiber volume f V_stack (at most one bundle more).  SI units throughout.
+segments reach the fiber volume f V_stack (at most one bundle more).  The bundles are then
+ordered along a Z-order curve of their centres (cells one segment across), so that bundles
+that touch lie close in memory: the solver's contact sweeps and samplings run through them in
+that order.  SI units throughout.
 """
 
 from __future__ import annotations
@@ -106,9 +109,22 @@ def generate(stack_length: float, width: float, height: float, *, bundle_length:
             volume += area * segment_length * len(k)
             if volume >= target:
                 break
+    order = z_order(np.array([q.mean(axis=0)[:2] for q in pieces]), segment_length)
+    pieces = [pieces[i] for i in order]
     start = np.concatenate([[0], np.cumsum([len(q) for q in pieces])])
-    sheet = np.array(sheet_of, dtype=int)
+    sheet = np.array(sheet_of, dtype=int)[order]
     return Bundles(np.concatenate(pieces), start, sheet, np.isin(sheet, list(tagged)), area)
+
+
+def z_order(points: np.ndarray, cell: float) -> np.ndarray:
+    """The order of the 2D ``points`` (P, 2) along a Z-order (Morton) curve over cells
+    ``cell`` across: the bits of the cell indices interleaved, y above x (stable)."""
+    index = np.floor((points - points.min(axis=0)) / cell).astype(np.uint64)
+    key = np.zeros(len(points), dtype=np.uint64)
+    for bit in range(21):
+        for axis in (0, 1):
+            key |= ((index[:, axis] >> np.uint64(bit)) & np.uint64(1)) << np.uint64(2 * bit + axis)
+    return np.argsort(key, kind="stable")
 
 
 def from_case(case) -> Bundles:

@@ -23,7 +23,13 @@ if (bundles.valid())
         Info<< ", contacts " << bundles->contacts() << " ("
             << bundles->toleratedContacts() << " initial overlaps tolerated; "
             << bundles->deepContacts() << " beyond them by > 10 % of 2R, at most "
-            << bundles->maxOverlap() << ")";
+            << bundles->maxOverlap() << "; " << bundles->contactPairs()
+            << " pairs, " << bundles->sweeps() << " sweeps looking at "
+            << bundles->pairChecks() << "; seconds finding "
+            << bundles->contactSplit()[0] << ", lubrication "
+            << bundles->contactSplit()[1] << ", sweeps "
+            << bundles->contactSplit()[2] << ", statistics "
+            << bundles->contactSplit()[3] << ")";
     }
     Info<< endl;
 

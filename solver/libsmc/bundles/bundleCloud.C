@@ -665,19 +665,27 @@ void Foam::bundleCloud::touch
 )
 {
     bundleContact& contact = contact_();
+    const cpuTimePosix timer;
     contact.clearStatistics();
     contact.detect(x, segments_);
+    contactSplit_[0] += timer.cpuTimeIncrement();
     const List<symmTensor> m(nodeMobility(x));
     contact.lubricate(x_, x, segments_, eta_, m, dt);
     contact.setTargets(x, segments_, m, dt);
+    contactSplit_[1] += timer.cpuTimeIncrement();
     for (label sweep = 0; sweep < contact.sweeps(); ++sweep)
     {
-        const scalar worst = contact.separate(x, segments_, m, dt);
+        const scalar worst = contact.separate(x, segments_, m);
+        const pointField before(x);
         keepBetweenMolds(x, molds);
         project(x);
+        contact.moved(before, x);
+        sweeps_ = sweep + 1;
         if (worst < contact.tolerance()) break;
     }
+    contactSplit_[2] += timer.cpuTimeIncrement();
     contact.finish(x, segments_);
+    contactSplit_[3] += timer.cpuTimeIncrement();
 }
 
 
@@ -769,7 +777,9 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     skin_(0),
     searches_(0),
     reuses_(0),
-    split_(scalar(0))
+    split_(scalar(0)),
+    contactSplit_(scalar(0)),
+    sweeps_(0)
 {
     const word coupling(dict_.lookupOrDefault<word>("coupling", "twoWay"));
     if (coupling != "twoWay" && coupling != "oneWay")

@@ -202,6 +202,11 @@ class bundleCloud
         //  the lengths, contact, drag and reaction
         FixedList<scalar, 4> split_;
 
+        //- CPU seconds in contact (contactSplit()) and the last step's
+        //  sweeps
+        FixedList<scalar, 4> contactSplit_;
+        label sweeps_;
+
 
     // Private Member Functions
 
@@ -451,6 +456,31 @@ public:
         const FixedList<scalar, 4>& split() const
         {
             return split_;
+        }
+
+        //- CPU seconds so far in contact finding pairs, in lubrication and
+        //  targets, in the sweeps (with the lengths and molds between them)
+        //  and in the statistics and allowances
+        const FixedList<scalar, 4>& contactSplit() const
+        {
+            return contactSplit_;
+        }
+
+        //- Sweeps of the last step, and the pairs they looked at
+        label sweeps() const
+        {
+            return sweeps_;
+        }
+
+        scalar pairChecks() const
+        {
+            return contact_.valid() ? contact_->checks() : 0;
+        }
+
+        //- Candidate pairs of the last step
+        label contactPairs() const
+        {
+            return contact_.valid() ? contact_->pairs() : 0;
         }
 
         //- Fraction of the point neighbourhoods taken from the lists

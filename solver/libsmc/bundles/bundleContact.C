@@ -5,6 +5,8 @@
 #include "bundleContact.H"
 #include "boundBox.H"
 #include "DynamicList.H"
+#include "Pstream.H"
+#include <algorithm>
 
 namespace
 {
@@ -41,6 +43,70 @@ namespace
             }
         }
     };
+
+    //- This rank's share [begin, end) of n items: contiguous ranges in rank
+    //  order, so the shares joined are the serial order
+    Foam::labelPair share(const Foam::label n)
+    {
+        if (!Foam::Pstream::parRun())
+        {
+            return Foam::labelPair(0, n);
+        }
+        const Foam::scalar p = Foam::Pstream::nProcs();
+        const Foam::label me = Foam::Pstream::myProcNo();
+        return Foam::labelPair
+        (
+            Foam::label(Foam::scalar(n)*me/p),
+            me == Foam::Pstream::nProcs() - 1
+          ? n
+          : Foam::label(Foam::scalar(n)*(me + 1)/p)
+        );
+    }
+
+    //- values[k] of the pairs from[k] at the pairs to (0 for the others);
+    //  both lists sorted
+    void carry
+    (
+        const Foam::List<Foam::labelPair>& from,
+        const Foam::scalarField& values,
+        const Foam::List<Foam::labelPair>& to,
+        Foam::scalarField& out
+    )
+    {
+        auto before = [](const Foam::labelPair& p, const Foam::labelPair& q)
+        {
+            return
+                p.first() < q.first()
+             || (p.first() == q.first() && p.second() < q.second());
+        };
+        out.setSize(to.size());
+        out = 0;
+        Foam::label k = 0;
+        forAll(to, p)
+        {
+            while (k < from.size() && before(from[k], to[p])) ++k;
+            if (k < from.size() && from[k] == to[p]) out[p] = values[k];
+        }
+    }
+
+    //- The ranks' lists joined in rank order, on every rank
+    template<class T>
+    void join(Foam::List<T>& mine)
+    {
+        if (!Foam::Pstream::parRun()) return;
+        Foam::List<Foam::List<T>> all(Foam::Pstream::nProcs());
+        all[Foam::Pstream::myProcNo()].transfer(mine);
+        Foam::Pstream::gatherList(all);
+        Foam::Pstream::scatterList(all);
+        Foam::label n = 0;
+        for (const Foam::List<T>& l : all) n += l.size();
+        mine.setSize(n);
+        n = 0;
+        for (const Foam::List<T>& l : all)
+        {
+            for (const T& v : l) mine[n++] = v;
+        }
+    }
 }
 
 
@@ -161,6 +227,9 @@ Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
     minGap_(dict.lookupOrDefault<scalar>("lubricationMinGap", 0.1*R)),
     sweeps_(dict.lookupOrDefault<label>("contactSweeps", 20)),
     tolerance_(dict.lookupOrDefault<scalar>("contactTolerance", 0.01)),
+    dt_(0),
+    clock_(0),
+    checks_(0),
     contacts_(0),
     tolerated_(0),
     deep_(0),
@@ -192,6 +261,8 @@ void Foam::bundleContact::detect
 )
 {
     pairs_.clear();
+    allow_.clear();
+    target_.clear();
     const label n = segments.size();
     if (n < 2) return;
 
@@ -267,21 +338,25 @@ void Foam::bundleContact::detect
     }
 
     // Each pair once: in the cell holding the lower corner of the overlap
-    // of their boxes. Every rank takes all pairs (as it moves all bundles):
-    // Gauss-Seidel over a dense network is sensitive to the order, and a
-    // share per rank with the moves summed put a 2-rank run 0.44 mm (18 %
-    // of a segment) from the serial one after 50 steps
-    DynamicList<labelPair> found(4*n);
+    // of their boxes. Every rank takes all pairs in the sweeps (as it moves
+    // all bundles): Gauss-Seidel over a dense network is sensitive to the
+    // order, and a share per rank with the moves summed put a 2-rank run
+    // 0.44 mm (18 % of a segment) from the serial one after 50 steps. The
+    // search is shared: each rank the pairs of its first segments
+    const labelPair mine(share(n));
+    DynamicList<labelPair> found(4*(mine.second() - mine.first()));
     const scalar reach2 = sqr(reach);
-    for (label a = 0; a < n; ++a)
+    for (label a = mine.first(); a < mine.second(); ++a)
     {
         const labelPair& A = segments[a];
+        const label from = found.size();
         auto candidates = [&](label i, label jj, label k, label cell)
         {
-            for (label e = count[cell]; e < count[cell + 1]; ++e)
+            // members in ascending order: the pairs b > a are at the end
+            for (label e = count[cell + 1] - 1; e >= count[cell]; --e)
             {
                 const label b = members[e];
-                if (b <= a) continue;
+                if (b <= a) break;
                 if
                 (
                     lo[b].x() > hi[a].x() || lo[a].x() > hi[b].x()
@@ -316,10 +391,22 @@ void Foam::bundleContact::detect
             }
         };
         cells.each(first[a], last[a], candidates);
+        std::sort
+        (
+            found.begin() + from,
+            found.end(),
+            [](const labelPair& p, const labelPair& q)
+            {
+                return p.second() < q.second();
+            }
+        );
     }
     pairs_.transfer(found);
-    target_.setSize(pairs_.size());
-    target_ = 0;
+    join(pairs_);
+
+    // The allowances of this step's pairs
+    carry(allowedPairs_, allowed_, pairs_, allow_);
+    target_ = allow_;
 }
 
 
@@ -389,19 +476,33 @@ void Foam::bundleContact::setTargets
 {
     // Implicit penalty over the step: the overlap delta falls to
     // delta/(1 + k n.M.n dt); never below the pair's allowance
-    forAll(pairs_, p)
+    target_ = allow_;
+    if (stiffness_ > 0)
     {
-        target_[p] = allowance_.lookup(pairs_[p], 0);
-        if (stiffness_ <= 0) continue;
-        const labelPair& A = segments[pairs_[p].first()];
-        const labelPair& B = segments[pairs_[p].second()];
-        const closest c(between(x, A, B));
-        const scalar delta = 2*R_ - c.d;
-        if (delta <= 0) continue;
-        const scalar mob =
-            c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
-        target_[p] = max(target_[p], delta/(1 + stiffness_*mob*dt));
+        forAll(pairs_, p)
+        {
+            const labelPair& A = segments[pairs_[p].first()];
+            const labelPair& B = segments[pairs_[p].second()];
+            const closest c(between(x, A, B));
+            const scalar delta = 2*R_ - c.d;
+            if (delta <= 0) continue;
+            const scalar mob =
+                c.n
+              & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m))
+              & c.n;
+            target_[p] = max(target_[p], delta/(1 + stiffness_*mob*dt));
+        }
     }
+
+    // The sweeps start with every pair to look at, no impulse yet
+    dt_ = dt;
+    impulse_.setSize(pairs_.size());
+    impulse_ = 0;
+    clock_ = 0;
+    nodeClock_.setSize(x.size());
+    nodeClock_ = 0;
+    pairClock_.setSize(pairs_.size());
+    pairClock_ = -1;
 }
 
 
@@ -409,32 +510,61 @@ Foam::scalar Foam::bundleContact::separate
 (
     pointField& x,
     const List<labelPair>& segments,
-    const List<symmTensor>& m,
-    const scalar dt
+    const List<symmTensor>& m
 )
 {
     // Pair by pair (Gauss-Seidel): the impulse that removes its overlap
-    // beyond the target, applied before the next pair is looked at
+    // beyond the target, applied before the next pair is looked at. A pair
+    // none of whose nodes moved since it was last looked at is within its
+    // target (or it would have pushed, moving them): skipped. Overlaps
+    // within a thousandth of the tolerance of the target are left: pushes
+    // at round-off would keep every pair moving
+    const scalar slack = 1e-3*tolerance_*2*R_;
     scalar worst = 0;
     forAll(pairs_, p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
+        const label seen = pairClock_[p];
+        if
+        (
+            nodeClock_[A.first()] <= seen && nodeClock_[A.second()] <= seen
+         && nodeClock_[B.first()] <= seen && nodeClock_[B.second()] <= seen
+        )
+        {
+            continue;
+        }
+        pairClock_[p] = clock_;
+        checks_ += 1;
         const closest c(between(x, A, B));
         const scalar delta = 2*R_ - c.d - target_[p];
-        if (delta <= 0) continue;
+        if (delta <= slack) continue;
         worst = max(worst, delta/(2*R_));
         const scalar lambda =
             delta
            /(c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n);
-        const vector J(lambda*c.n);
-        push(x, A, B, c, m, J);
-        if (dt > 0)
-        {
-            normalForce_ += lambda/dt;
-        }
+        impulse_[p] += lambda;
+        push(x, A, B, c, m, lambda*c.n);
+        ++clock_;
+        nodeClock_[A.first()] = clock_;
+        nodeClock_[A.second()] = clock_;
+        nodeClock_[B.first()] = clock_;
+        nodeClock_[B.second()] = clock_;
     }
     return worst;
+}
+
+
+void Foam::bundleContact::moved(const pointField& before, const pointField& x)
+{
+    ++clock_;
+    forAll(x, i)
+    {
+        if (x[i] != before[i])
+        {
+            nodeClock_[i] = clock_;
+        }
+    }
 }
 
 
@@ -444,18 +574,24 @@ void Foam::bundleContact::tolerate
     const List<labelPair>& segments
 )
 {
-    allowance_.clear();
+    DynamicList<labelPair> kept;
+    DynamicList<scalar> delta;
     forAll(pairs_, p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const scalar delta = 2*R_ - between(x, A, B).d;
-        if (delta > 0)
+        const scalar d = 2*R_ - between(x, A, B).d;
+        allow_[p] = max(d, scalar(0));
+        if (d > 0)
         {
-            allowance_.set(pairs_[p], delta);
+            kept.append(pairs_[p]);
+            delta.append(d);
         }
     }
-    tolerated_ = allowance_.size();
+    target_ = allow_;
+    allowedPairs_.transfer(kept);
+    allowed_.transfer(delta);
+    tolerated_ = allowedPairs_.size();
 }
 
 
@@ -467,12 +603,15 @@ void Foam::bundleContact::finish
 {
     // Touching: within a part in 1e6 of 2R (a removed overlap); an
     // allowance shrinks to the overlap left, and goes once it is open
-    // (a pair out of the candidates has opened by more than the margin)
-    HashTable<scalar, labelPair, labelPair::Hash<>> kept(2*allowance_.size() + 1);
+    // (a pair out of the candidates has opened by more than the margin).
+    // Each rank looks at its share of the pairs
+    const labelPair mine(share(pairs_.size()));
+    DynamicList<labelPair> kept;
+    DynamicList<scalar> left;
     contacts_ = 0;
     deep_ = 0;
     overlap_ = 0;
-    forAll(pairs_, p)
+    for (label p = mine.first(); p < mine.second(); ++p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
@@ -481,7 +620,7 @@ void Foam::bundleContact::finish
         {
             ++contacts_;
         }
-        const scalar allowed = allowance_.lookup(pairs_[p], 0);
+        const scalar allowed = allow_[p];
         overlap_ = max(overlap_, (delta - allowed)/(2*R_));
         if (delta - allowed > 0.2*R_)
         {
@@ -489,11 +628,23 @@ void Foam::bundleContact::finish
         }
         if (allowed > 0 && delta > 0)
         {
-            kept.set(pairs_[p], min(allowed, delta));
+            kept.append(pairs_[p]);
+            left.append(min(allowed, delta));
         }
+        normalForce_ += dt_ > 0 ? impulse_[p]/dt_ : 0;
     }
-    allowance_.transfer(kept);
-    tolerated_ = allowance_.size();
+    allowedPairs_.transfer(kept);
+    allowed_.transfer(left);
+    join(allowedPairs_);
+    join(allowed_);
+    tolerated_ = allowedPairs_.size();
+    if (Pstream::parRun())
+    {
+        reduce(contacts_, sumOp<label>());
+        reduce(deep_, sumOp<label>());
+        reduce(overlap_, maxOp<scalar>());
+        reduce(normalForce_, sumOp<scalar>());
+    }
 }
 
 

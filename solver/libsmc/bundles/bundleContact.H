@@ -47,12 +47,21 @@ Description
     a segment across, the contact reach high), found once per step with a
     margin, O(n) for n segments at the density of a stack; candidates are
     segments of different bundles or of the same bundle not sharing a node.
+    The pairs are sorted (first segment, then second), so a step's
+    allowances are merged from the last step's in one pass. In parallel
+    each rank finds the pairs of its share of first segments and the lists
+    are joined in rank order: the serial list, on every rank.
     Overlaps a population starts with (a generated stack is drawn at random
     and interpenetrates) are tolerated but never deepen: a pair's allowance
     is the least overlap it has had, so the contact forbids any increase
     and an overlap the flow opens never closes again. Removing them at the
     start instead would move the nodes by up to a millimetre, and removing
     them during the run would inject their forces into the matrix.
+
+    Sweeps after the first look again only at the pairs one of whose nodes
+    moved since they were last looked at (a push, the lengths, the molds):
+    the others would be left as they are, so the sweeps are the full
+    Gauss-Seidel sweeps, at a fraction of the cost once few pairs move.
 
 SourceFiles
     bundleContact.C
@@ -67,7 +76,7 @@ SourceFiles
 #include "labelPair.H"
 #include "scalarField.H"
 #include "symmTensorField.H"
-#include "labelPairHashes.H"
+#include "FixedList.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -129,13 +138,29 @@ private:
         label sweeps_;
         scalar tolerance_;
 
-        //- Candidate segment pairs of this step and their target overlaps
+        //- Candidate segment pairs of this step (sorted), the overlap each
+        //  may keep and the overlap the sweeps leave (m)
         List<labelPair> pairs_;
+        scalarField allow_;
         scalarField target_;
 
         //- Overlap each pair may keep (m): the least it has had since the
-        //  population was read
-        HashTable<scalar, labelPair, labelPair::Hash<>> allowance_;
+        //  population was read; pairs sorted
+        List<labelPair> allowedPairs_;
+        scalarField allowed_;
+
+        //- Impulse of each pair this step (N s) and the step (s)
+        scalarField impulse_;
+        scalar dt_;
+
+        //- Sweeps: a counter of moves, the count when each node last moved
+        //  and when each pair was last looked at
+        label clock_;
+        labelList nodeClock_;
+        labelList pairClock_;
+
+        //- Pairs looked at by the sweeps of the step
+        scalar checks_;
 
         //- Last step: pairs in contact, pairs with an allowance, pairs
         //  overlapping by more than 10 % of 2R beyond it, the largest
@@ -214,16 +239,18 @@ public:
             const scalar dt
         );
 
-        //- One Gauss-Seidel sweep towards the target overlaps, moving x; adds
-        //  the forces (N) when dt > 0; returns the largest overlap beyond
-        //  its target relative to 2R
+        //- One Gauss-Seidel sweep towards the target overlaps, moving x;
+        //  returns the largest overlap beyond its target relative to 2R
         scalar separate
         (
             pointField& x,
             const List<labelPair>& segments,
-            const List<symmTensor>& m,
-            const scalar dt
+            const List<symmTensor>& m
         );
+
+        //- Nodes that moved between the sweeps (lengths, molds): their
+        //  pairs are looked at again
+        void moved(const pointField& before, const pointField& x);
 
         //- The overlaps of the population at x are its allowances
         void tolerate(const pointField& x, const List<labelPair>& segments);
@@ -244,6 +271,12 @@ public:
         scalar tolerance() const
         {
             return tolerance_;
+        }
+
+        //- Pairs looked at by the sweeps of the last step
+        scalar checks() const
+        {
+            return checks_;
         }
 
         label contacts() const
@@ -281,6 +314,7 @@ public:
         //- Reset the step's statistics
         void clearStatistics()
         {
+            checks_ = 0;
             contacts_ = 0;
             tolerated_ = 0;
             deep_ = 0;

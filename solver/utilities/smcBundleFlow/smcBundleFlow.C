@@ -71,7 +71,14 @@ int main(int argc, char *argv[])
             << "  deep " << bundles.deepContacts()
             << "  overlap " << bundles.maxOverlap()
             << "  contact force " << bundles.contactForce()
-            << "  lubrication force " << bundles.lubricationForce() << endl;
+            << "  lubrication force " << bundles.lubricationForce()
+            << "  pairs " << bundles.contactPairs()
+            << "  sweeps " << bundles.sweeps()
+            << "  checks " << bundles.pairChecks()
+            << "  contact split (find lubricate sweeps finish) ("
+            << bundles.contactSplit()[0] << ' ' << bundles.contactSplit()[1]
+            << ' ' << bundles.contactSplit()[2] << ' '
+            << bundles.contactSplit()[3] << ')' << endl;
         if (runTime.writeTime())
         {
             bundles.write();
