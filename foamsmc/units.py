@@ -33,6 +33,7 @@ SI = {
     "conductivity": "W/(m*K)",
     "heat transfer coefficient": "W/(m^2*K)",
     "area": "m^2",
+    "stiffness": "N/m",
     "dimensionless": "",
 }
 
@@ -43,7 +44,8 @@ EXAMPLE = {
     "viscosity": "72 kPa s", "kinematic viscosity": "1e-3 m^2/s", "friction coefficient": "3.0 MN s/m^3",
     "temperature": "145 degC", "temperature difference": "105.96 K",
     "specific heat": "1530 J/(kg K)", "conductivity": "0.163 W/(m K)",
-    "heat transfer coefficient": "403 W/(m^2 K)", "area": "0.03 mm^2", "dimensionless": "0.6",
+    "heat transfer coefficient": "403 W/(m^2 K)", "area": "0.03 mm^2", "stiffness": "1000 N/m",
+    "dimensionless": "0.6",
 }
 
 def parse(text: str | float, dimension: str) -> float:

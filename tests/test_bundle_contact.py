@@ -79,6 +79,35 @@ def test_rigid_contact_stops_the_pair_and_balances_the_drag(tmp_path):
     np.testing.assert_allclose(np.linalg.norm(x[1] - x[0]), LA, rtol=1e-9)
 
 
+def test_penalty_contact_settles_where_its_force_balances_the_drag(tmp_path):
+    """The pair of the rigid test with a penalty k (N/m): at rest relative to each other the
+    flow closes the axes, d apart, at eps d, the force k (2R - d) parts them at
+    k (2R - d) (1/zeta_a + 1/zeta_b); so d = 2R k/(k + eps zeta), zeta = zeta_a zeta_b/(zeta_a
+    + zeta_b), and the force is k (2R - d).  Over a step the midpoint rule closes the axes
+    at eps (1 - eps dt/2) d (the rigid test's -0.5 %; -5 % at eps dt = 0.1, the rate taken
+    here), and the penalty is implicit: it needs no small k dt/zeta."""
+    R = load_case(CASE).material.fibers.radius
+    eps, k = 10.0, 2e-2
+    nodes, start = crossing(ZC + 0.5e-3, ZC - 0.5e-3)
+    d = flow_case(tmp_path / "press", lambda c: np.column_stack(
+        [0 * c[:, 0], 0 * c[:, 0], -eps * (c[:, 2] - ZC)]), nodes, start, dt=0.01, end=3.0,
+        write=0.5, contact=True, settings=(f"bundles.contact_stiffness={k} N/m",))
+    p = properties(d)
+    zeta_a, zeta_b = LA * p["dragNormal"], LB * p["dragNormal"]        # eta = 1 Pa s
+    zeta = zeta_a * zeta_b / (zeta_a + zeta_b)
+    _, x = written(d)[-1]
+    apart = x[0:2, 2].mean() - x[2:4, 2].mean()
+    dt = 0.01
+    exact = 2 * R * k / (k + eps * (1 - eps * dt / 2) * zeta)
+    force = log_column(d, "contact force")[-1]
+    print(f"\naxes apart {apart / (2 * R):.6f} 2R, exact {exact / (2 * R):.6f} 2R "
+          f"(rigid: 1); force {force:.6e} N, k (2R - d) {k * (2 * R - exact):.6e} N; "
+          f"k dt/zeta = {k * dt / zeta:.2f}")
+    assert 0.2 < exact / (2 * R) < 0.8                                 # a soft contact
+    assert apart == pytest.approx(exact, rel=1e-3)
+    assert force == pytest.approx(k * (2 * R - exact), rel=1e-3)
+
+
 def test_lubrication_slows_the_relative_slip(tmp_path):
     R = load_case(CASE).material.fibers.radius
     rate, g, dt = 1.0, 0.5 * R, 0.01

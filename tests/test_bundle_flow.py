@@ -29,12 +29,14 @@ def foam(command: list[str], **kwargs) -> subprocess.CompletedProcess:
 
 
 def flow_case(d: Path, velocity, nodes: np.ndarray, start: np.ndarray, dt: float, end: float,
-              write: float, ranks: int = 1, contact: bool = False) -> Path:
+              write: float, ranks: int = 1, contact: bool = False,
+              settings: tuple[str, ...] = ()) -> Path:
     """The tiny strip's mesh with bundles (nodes (N, 3), bundle b = nodes[start[b]:start[b+1]])
     in the frozen velocity field velocity(centres) -> (n, 3); bundle-bundle contact only when
-    ``contact`` (the kinematics alone otherwise)."""
+    ``contact`` (the kinematics alone otherwise); ``settings`` more of the case's key=value."""
     case = load_case(CASE, ["material.fibers.volume_fraction=1e-4", "bundles.seed=1",
-                            f"numerics.foam.processors={ranks}", f"bundles.contact={contact}"])
+                            f"numerics.foam.processors={ranks}", f"bundles.contact={contact}",
+                            *settings])
     build_case(case, d)
     prepare_case(d)
     centres, _ = Mesh.from_case(case).cells()

@@ -305,7 +305,9 @@ def _bundle_properties(case: Case, population) -> str:
         "dragNormal": num(c_perp), "bundleRadius": num(case.material.fibers.radius),
         "coupling": {"two_way": "twoWay", "one_way": "oneWay"}[case.bundles.coupling],
         "contact": "yes" if case.bundles.contact else "no",
-        "lubrication": "yes" if case.bundles.lubrication else "no"})
+        "lubrication": "yes" if case.bundles.lubrication else "no",
+        "contactStiffness": ("// contactStiffness  1e3;" if case.bundles.contact_stiffness is None
+                             else f"contactStiffness  {num(case.bundles.contact_stiffness)};")})
 
 
 def _check_names(case: Case) -> None:

@@ -228,6 +228,7 @@ Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
     sweeps_(dict.lookupOrDefault<label>("contactSweeps", 20)),
     tolerance_(dict.lookupOrDefault<scalar>("contactTolerance", 0.01)),
     dt_(0),
+    compliance_(0),
     clock_(0),
     checks_(0),
     contacts_(0),
@@ -474,28 +475,12 @@ void Foam::bundleContact::setTargets
     const scalar dt
 )
 {
-    // Implicit penalty over the step: the overlap delta falls to
-    // delta/(1 + k n.M.n dt); never below the pair's allowance
+    // The sweeps start with every pair to look at, no impulse yet; the
+    // penalty's compliance over the step (m/(N s)): an impulse lambda
+    // leaves the overlap lambda/(k dt) beyond the allowance
     target_ = allow_;
-    if (stiffness_ > 0)
-    {
-        forAll(pairs_, p)
-        {
-            const labelPair& A = segments[pairs_[p].first()];
-            const labelPair& B = segments[pairs_[p].second()];
-            const closest c(between(x, A, B));
-            const scalar delta = 2*R_ - c.d;
-            if (delta <= 0) continue;
-            const scalar mob =
-                c.n
-              & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m))
-              & c.n;
-            target_[p] = max(target_[p], delta/(1 + stiffness_*mob*dt));
-        }
-    }
-
-    // The sweeps start with every pair to look at, no impulse yet
     dt_ = dt;
+    compliance_ = stiffness_ > 0 && dt > 0 ? 1/(stiffness_*dt) : 0;
     impulse_.setSize(pairs_.size());
     impulse_ = 0;
     clock_ = 0;
@@ -513,12 +498,14 @@ Foam::scalar Foam::bundleContact::separate
     const List<symmTensor>& m
 )
 {
-    // Pair by pair (Gauss-Seidel): the impulse that removes its overlap
-    // beyond the target, applied before the next pair is looked at. A pair
-    // none of whose nodes moved since it was last looked at is within its
-    // target (or it would have pushed, moving them): skipped. Overlaps
-    // within a thousandth of the tolerance of the target are left: pushes
-    // at round-off would keep every pair moving
+    // Pair by pair (projected Gauss-Seidel): the change of the pair's
+    // impulse this step that leaves it the overlap its impulse allows
+    // (none beyond the allowance when rigid), the impulse kept >= 0 (a
+    // contact pushes, never pulls), applied before the next pair is looked
+    // at. A pair none of whose nodes moved since it was last looked at
+    // needs no change (or it would have made it, moving them): skipped.
+    // Changes below a thousandth of the tolerance are left: corrections at
+    // round-off would keep every pair moving
     const scalar slack = 1e-3*tolerance_*2*R_;
     scalar worst = 0;
     forAll(pairs_, p)
@@ -537,14 +524,17 @@ Foam::scalar Foam::bundleContact::separate
         pairClock_[p] = clock_;
         checks_ += 1;
         const closest c(between(x, A, B));
-        const scalar delta = 2*R_ - c.d - target_[p];
-        if (delta <= slack) continue;
-        worst = max(worst, delta/(2*R_));
-        const scalar lambda =
-            delta
-           /(c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n);
-        impulse_[p] += lambda;
-        push(x, A, B, c, m, lambda*c.n);
+        const scalar excess =
+            2*R_ - c.d - target_[p] - compliance_*impulse_[p];
+        if (excess <= slack && impulse_[p] <= 0) continue;
+        const scalar mob =
+            c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
+        const scalar change = max(excess/(mob + compliance_), -impulse_[p]);
+        const scalar move = mag(change)*(mob + compliance_);
+        if (move <= slack) continue;
+        worst = max(worst, move/(2*R_));
+        impulse_[p] += change;
+        push(x, A, B, c, m, change*c.n);
         ++clock_;
         nodeClock_[A.first()] = clock_;
         nodeClock_[A.second()] = clock_;

@@ -20,12 +20,17 @@ Description
     relative mobility M the sum of its two points'. Both contact laws are taken implicitly over the step,
     so neither limits it:
 
-    - Normal, a linear penalty k against penetration: over the step the
-      overlap delta the flow produced falls to delta/(1 + beta),
-      beta = k n.M.n dt, with the force f = k delta/(1 + beta). Without
-      contactStiffness the penalty is rigid (beta -> infinity): overlaps
-      are removed each step, the limit the stiff drag takes for the
-      matrix too.
+    - Normal, a linear penalty k against penetration, backward Euler: at
+      the step's end each pair carries f = k delta, delta its overlap
+      beyond its allowance, and the pairs' impulses lambda = f dt >= 0
+      follow from a projected Gauss-Seidel over them all. A single pair's
+      overlap from the flow falls to delta/(1 + beta), beta = k n.M.n dt.
+      Without contactStiffness the penalty is rigid (beta -> infinity):
+      overlaps are removed each step, the limit the stiff drag takes for
+      the matrix too. A dense random stack squeezed between the molds is
+      a jammed network against rigid contacts (its straight segments
+      cannot bend over their crossings): the sweeps then end at their
+      limit, the overlaps left growing step by step.
 
     - Tangential, lubrication (paper eq. for sigma_c): between segments
       whose surfaces are less than lubricationRange apart the film of
@@ -149,9 +154,11 @@ private:
         List<labelPair> allowedPairs_;
         scalarField allowed_;
 
-        //- Impulse of each pair this step (N s) and the step (s)
+        //- Impulse of each pair this step (N s), the step (s) and the
+        //  penalty's compliance over it, 1/(k dt) (m/(N s); 0 rigid)
         scalarField impulse_;
         scalar dt_;
+        scalar compliance_;
 
         //- Sweeps: a counter of moves, the count when each node last moved
         //  and when each pair was last looked at
@@ -229,8 +236,8 @@ public:
             const scalar dt
         );
 
-        //- Set the overlaps the normal penalty leaves of the flow's ones
-        //  at x this step (the allowances when rigid)
+        //- Start the step's sweeps: the targets (allowances), no impulse
+        //  yet, every pair to look at
         void setTargets
         (
             const pointField& x,
@@ -239,8 +246,8 @@ public:
             const scalar dt
         );
 
-        //- One Gauss-Seidel sweep towards the target overlaps, moving x;
-        //  returns the largest overlap beyond its target relative to 2R
+        //- One projected Gauss-Seidel sweep over the pairs' impulses,
+        //  moving x; returns the largest correction relative to 2R
         scalar separate
         (
             pointField& x,
