@@ -66,6 +66,15 @@ def main() -> None:
                   f"{split[0] / seconds:.0%}, lengths {split[1] / seconds:.0%}, contact "
                   f"{split[2] / seconds:.0%} ({contacts} pairs touching), drag and reaction "
                   f"{split[3] / seconds:.0%}", flush=True)
+            if args.contact:
+                sweeps = [int(v) for v in re.findall(r"  sweeps (\d+)", log)]
+                part = [float(v) for v in re.findall(
+                    r"contact split \(find lubricate sweeps finish\) \((\S+) (\S+) (\S+) (\S+)\)",
+                    log)[-1]]
+                total = max(sum(part), 1e-9)
+                print(f"{'':18s}contact: finding pairs {part[0] / total:.0%}, lubrication "
+                      f"{part[1] / total:.0%}, sweeps {part[2] / total:.0%} ({min(sweeps)}-"
+                      f"{max(sweeps)} per step), statistics {part[3] / total:.0%}", flush=True)
     n0, s0 = rows[0]
     print("\nsegments  s/step   cost ratio  segment ratio  n log n ratio")
     for n, s in rows:

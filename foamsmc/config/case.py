@@ -213,9 +213,10 @@ class Bundles(Strict):
     # the matrix film between close bundles (physics notes 5, libsmc bundleContact)
     contact: bool = True
     lubrication: bool = True
-    # normal penalty per contact (N/m); none: rigid.  A dense random stack cannot compact
-    # against rigid contacts (its straight segments do not bend over their crossings): the
-    # bending stiffness of a bundle between crossings, 48 EI/L^3 ~ 1e3 N/m, lets it
+    # normal penalty per contact (N/m), f = k delta beyond the initial overlap; none: rigid.
+    # A dense random stack cannot compact against rigid contacts (its straight segments do
+    # not bend over their crossings); a bundle bending between them, 48 EI/L^3, is 1e3 - 2e4
+    # N/m (docs/bundles.md)
     contact_stiffness: Optional[Q("stiffness", gt=0)] = None
 
     @pydantic.model_validator(mode="after")
