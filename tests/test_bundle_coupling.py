@@ -18,6 +18,7 @@ import pytest
 from foamsmc.config.case import load_case
 from foamsmc.foam import build_case, run_case
 from foamsmc.foam.post import read_press_dat
+from foamsmc.foam.run import FoamRunError
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
@@ -262,3 +263,10 @@ def test_resumed_bundles_continue_the_coupling(tmp_path):
     print(f"\nresumed at 5 ms against the whole run, two-way bundles: force at 10 ms {err:+.2%}")
     # the resumed run takes other steps after the restart (the coupling's step dependence)
     assert abs(err) < 0.01
+
+    # without the bundles of its start time a resumed run stops and says why
+    (part / "0.01" / "bundles.csv").unlink()
+    cd.write_text(cd.read_text().replace("endTime         0.01;", "endTime         0.015;"))
+    with pytest.raises(FoamRunError):
+        run_case(part, resume=True, progress=False)
+    assert '0.01/bundles.csv" is missing' in (part / "log.smcFoam").read_text()

@@ -809,6 +809,16 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
                 << root/mesh.time().constant()/name << exit(FatalError);
         }
     }
+    else if (mesh.time().value() > 0)
+    {
+        // A run resumed without its bundles would start them again from
+        // the stack as built, against the matrix of this time
+        FatalErrorInFunction
+            << now << " is missing: a run resumed at t = "
+            << mesh.time().timeName() << " s needs the bundles of that time "
+            << "(written at every write time into the case folder, beside "
+            << "the processor folders)" << exit(FatalError);
+    }
 
     // Search radius: the segment length or 1.5 cell sizes (a neighbourhood
     // the least squares can fit a gradient over), unless given
