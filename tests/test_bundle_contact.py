@@ -153,8 +153,9 @@ def test_without_contact_the_pair_interpenetrates(tmp_path):
 
 def test_dense_population_on_two_ranks_as_serial(tmp_path):
     """A dense planar-isotropic population (10 % fibers, 4-segment bundles) in planar
-    elongation with contact, serial and on 2 ranks (each rank takes its share of the pairs,
-    the moves summed): nodes within 1 % of a segment length of each other; the contact holds
+    elongation with contact, serial and on 2 ranks (each rank finds its share of the pairs,
+    the lists joined in rank order; every rank sweeps them all): nodes within 1 % of a segment
+    length of each other; the contact holds
     (no pair more than 10 % of 2R beyond what it started with) and lengths stay exact."""
     from foamsmc.bundles import generate
     b = generate(0.03, 0.05, 4.5e-3, bundle_length=10e-3, segment_length=2.5e-3,

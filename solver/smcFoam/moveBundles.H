@@ -24,8 +24,7 @@ if (bundles.valid())
             << bundles->toleratedContacts() << " initial overlaps tolerated; "
             << bundles->deepContacts() << " beyond them by > 10 % of 2R, at most "
             << bundles->maxOverlap() << "; " << bundles->contactPairs()
-            << " pairs, " << bundles->sweeps() << " sweeps looking at "
-            << bundles->pairChecks() << "; seconds finding "
+            << " pairs, " << bundles->sweeps() << " sweeps; seconds finding "
             << bundles->contactSplit()[0] << ", lubrication "
             << bundles->contactSplit()[1] << ", sweeps "
             << bundles->contactSplit()[2] << ", statistics "

@@ -671,15 +671,13 @@ void Foam::bundleCloud::touch
     contactSplit_[0] += timer.cpuTimeIncrement();
     const List<symmTensor> m(nodeMobility(x));
     contact.lubricate(x_, x, segments_, eta_, m, dt);
-    contact.setTargets(x, segments_, m, dt);
+    contact.startSweeps(dt);
     contactSplit_[1] += timer.cpuTimeIncrement();
     for (label sweep = 0; sweep < contact.sweeps(); ++sweep)
     {
         const scalar worst = contact.separate(x, segments_, m);
-        const pointField before(x);
         keepBetweenMolds(x, molds);
         project(x);
-        contact.moved(before, x);
         sweeps_ = sweep + 1;
         if (worst < contact.tolerance()) break;
     }

@@ -458,23 +458,18 @@ public:
             return split_;
         }
 
-        //- CPU seconds so far in contact finding pairs, in lubrication and
-        //  targets, in the sweeps (with the lengths and molds between them)
+        //- CPU seconds so far in contact finding pairs, in lubrication, in
+        //  the sweeps (with the lengths and molds between them)
         //  and in the statistics and allowances
         const FixedList<scalar, 4>& contactSplit() const
         {
             return contactSplit_;
         }
 
-        //- Sweeps of the last step, and the pairs they looked at
+        //- Sweeps of the last step
         label sweeps() const
         {
             return sweeps_;
-        }
-
-        scalar pairChecks() const
-        {
-            return contact_.valid() ? contact_->checks() : 0;
         }
 
         //- Candidate pairs of the last step

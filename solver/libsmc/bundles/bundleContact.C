@@ -229,8 +229,6 @@ Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
     tolerance_(dict.lookupOrDefault<scalar>("contactTolerance", 0.01)),
     dt_(0),
     compliance_(0),
-    clock_(0),
-    checks_(0),
     contacts_(0),
     tolerated_(0),
     deep_(0),
@@ -263,7 +261,6 @@ void Foam::bundleContact::detect
 {
     pairs_.clear();
     allow_.clear();
-    target_.clear();
     const label n = segments.size();
     if (n < 2) return;
 
@@ -407,7 +404,6 @@ void Foam::bundleContact::detect
 
     // The allowances of this step's pairs
     carry(allowedPairs_, allowed_, pairs_, allow_);
-    target_ = allow_;
 }
 
 
@@ -467,27 +463,14 @@ void Foam::bundleContact::lubricate
 }
 
 
-void Foam::bundleContact::setTargets
-(
-    const pointField& x,
-    const List<labelPair>& segments,
-    const List<symmTensor>& m,
-    const scalar dt
-)
+void Foam::bundleContact::startSweeps(const scalar dt)
 {
-    // The sweeps start with every pair to look at, no impulse yet; the
-    // penalty's compliance over the step (m/(N s)): an impulse lambda
-    // leaves the overlap lambda/(k dt) beyond the allowance
-    target_ = allow_;
+    // No impulse yet; the penalty's compliance over the step (m/(N s)): an
+    // impulse lambda leaves the overlap lambda/(k dt) beyond the allowance
     dt_ = dt;
     compliance_ = stiffness_ > 0 && dt > 0 ? 1/(stiffness_*dt) : 0;
     impulse_.setSize(pairs_.size());
     impulse_ = 0;
-    clock_ = 0;
-    nodeClock_.setSize(x.size());
-    nodeClock_ = 0;
-    pairClock_.setSize(pairs_.size());
-    pairClock_ = -1;
 }
 
 
@@ -502,30 +485,17 @@ Foam::scalar Foam::bundleContact::separate
     // impulse this step that leaves it the overlap its impulse allows
     // (none beyond the allowance when rigid), the impulse kept >= 0 (a
     // contact pushes, never pulls), applied before the next pair is looked
-    // at. A pair none of whose nodes moved since it was last looked at
-    // needs no change (or it would have made it, moving them): skipped.
-    // Changes below a thousandth of the tolerance are left: corrections at
-    // round-off would keep every pair moving
+    // at. Changes below a thousandth of the tolerance are left: corrections
+    // at round-off would keep every pair moving
     const scalar slack = 1e-3*tolerance_*2*R_;
     scalar worst = 0;
     forAll(pairs_, p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const label seen = pairClock_[p];
-        if
-        (
-            nodeClock_[A.first()] <= seen && nodeClock_[A.second()] <= seen
-         && nodeClock_[B.first()] <= seen && nodeClock_[B.second()] <= seen
-        )
-        {
-            continue;
-        }
-        pairClock_[p] = clock_;
-        checks_ += 1;
         const closest c(between(x, A, B));
         const scalar excess =
-            2*R_ - c.d - target_[p] - compliance_*impulse_[p];
+            2*R_ - c.d - allow_[p] - compliance_*impulse_[p];
         if (excess <= slack && impulse_[p] <= 0) continue;
         const scalar mob =
             c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
@@ -535,26 +505,8 @@ Foam::scalar Foam::bundleContact::separate
         worst = max(worst, move/(2*R_));
         impulse_[p] += change;
         push(x, A, B, c, m, change*c.n);
-        ++clock_;
-        nodeClock_[A.first()] = clock_;
-        nodeClock_[A.second()] = clock_;
-        nodeClock_[B.first()] = clock_;
-        nodeClock_[B.second()] = clock_;
     }
     return worst;
-}
-
-
-void Foam::bundleContact::moved(const pointField& before, const pointField& x)
-{
-    ++clock_;
-    forAll(x, i)
-    {
-        if (x[i] != before[i])
-        {
-            nodeClock_[i] = clock_;
-        }
-    }
 }
 
 
@@ -578,7 +530,6 @@ void Foam::bundleContact::tolerate
             delta.append(d);
         }
     }
-    target_ = allow_;
     allowedPairs_.transfer(kept);
     allowed_.transfer(delta);
     tolerated_ = allowedPairs_.size();

@@ -63,11 +63,6 @@ Description
     start instead would move the nodes by up to a millimetre, and removing
     them during the run would inject their forces into the matrix.
 
-    Sweeps after the first look again only at the pairs one of whose nodes
-    moved since they were last looked at (a push, the lengths, the molds):
-    the others would be left as they are, so the sweeps are the full
-    Gauss-Seidel sweeps, at a fraction of the cost once few pairs move.
-
 SourceFiles
     bundleContact.C
 
@@ -138,16 +133,15 @@ private:
         scalar minGap_;
 
         //- Gauss-Seidel sweeps per step at most (normal contact and lengths
-        //  alternately), until no overlap is beyond its target by more
-        //  than tolerance_ (relative to 2R)
+        //  alternately), until no correction is more than tolerance_
+        //  (relative to 2R)
         label sweeps_;
         scalar tolerance_;
 
-        //- Candidate segment pairs of this step (sorted), the overlap each
-        //  may keep and the overlap the sweeps leave (m)
+        //- Candidate segment pairs of this step (sorted) and the overlap
+        //  each may keep (m)
         List<labelPair> pairs_;
         scalarField allow_;
-        scalarField target_;
 
         //- Overlap each pair may keep (m): the least it has had since the
         //  population was read; pairs sorted
@@ -159,15 +153,6 @@ private:
         scalarField impulse_;
         scalar dt_;
         scalar compliance_;
-
-        //- Sweeps: a counter of moves, the count when each node last moved
-        //  and when each pair was last looked at
-        label clock_;
-        labelList nodeClock_;
-        labelList pairClock_;
-
-        //- Pairs looked at by the sweeps of the step
-        scalar checks_;
 
         //- Last step: pairs in contact, pairs with an allowance, pairs
         //  overlapping by more than 10 % of 2R beyond it, the largest
@@ -236,15 +221,8 @@ public:
             const scalar dt
         );
 
-        //- Start the step's sweeps: the targets (allowances), no impulse
-        //  yet, every pair to look at
-        void setTargets
-        (
-            const pointField& x,
-            const List<labelPair>& segments,
-            const List<symmTensor>& m,
-            const scalar dt
-        );
+        //- Start the sweeps of a step of dt (s): no impulse yet
+        void startSweeps(const scalar dt);
 
         //- One projected Gauss-Seidel sweep over the pairs' impulses,
         //  moving x; returns the largest correction relative to 2R
@@ -254,10 +232,6 @@ public:
             const List<labelPair>& segments,
             const List<symmTensor>& m
         );
-
-        //- Nodes that moved between the sweeps (lengths, molds): their
-        //  pairs are looked at again
-        void moved(const pointField& before, const pointField& x);
 
         //- The overlaps of the population at x are its allowances
         void tolerate(const pointField& x, const List<labelPair>& segments);
@@ -278,12 +252,6 @@ public:
         scalar tolerance() const
         {
             return tolerance_;
-        }
-
-        //- Pairs looked at by the sweeps of the last step
-        scalar checks() const
-        {
-            return checks_;
         }
 
         label contacts() const
@@ -321,7 +289,6 @@ public:
         //- Reset the step's statistics
         void clearStatistics()
         {
-            checks_ = 0;
             contacts_ = 0;
             tolerated_ = 0;
             deep_ = 0;

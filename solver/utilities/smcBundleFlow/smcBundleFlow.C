@@ -74,7 +74,6 @@ int main(int argc, char *argv[])
             << "  lubrication force " << bundles.lubricationForce()
             << "  pairs " << bundles.contactPairs()
             << "  sweeps " << bundles.sweeps()
-            << "  checks " << bundles.pairChecks()
             << "  contact split (find lubricate sweeps finish) ("
             << bundles.contactSplit()[0] << ' ' << bundles.contactSplit()[1]
             << ' ' << bundles.contactSplit()[2] << ' '
