@@ -64,7 +64,8 @@ def metrics(fr: dict[str, np.ndarray], tool_length: float | None = None) -> dict
 
 
 def differences(ref: dict, other: dict) -> dict[str, float]:
-    """RMS differences of ``other`` against ``ref`` over their common time after the switch."""
+    """RMS differences of ``other`` against ``ref`` over their common time after the switch
+    (``ref``'s, for a run that never switched)."""
     lo = max(np.nanmin(ref["t_plot"]), np.nanmin(other["t_plot"]), 0.0)
     hi = min(np.nanmax(ref["t_plot"]), np.nanmax(other["t_plot"]))
     if hi <= lo:
@@ -83,6 +84,12 @@ def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str
             case=None) -> str:
     """Figure (compare.png) and table (compare.csv, and the text returned) of runs side by side."""
     frames = [load_frame(r) for r in runs]
+    # A run that never switched has no time of its own to align: it is drawn and differenced
+    # from contact, against the first run's switch (all runs count time from contact).
+    ref_switch = metrics(frames[0])["switch (s after contact)"]
+    for fr in frames[1:]:
+        if np.isnan(metrics(fr)["switch (s after contact)"]) and np.isfinite(ref_switch):
+            fr["t_plot"] = fr["t"] - ref_switch
     labels = labels or [Path(r).as_posix() for r in runs]
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from foamsmc.bundles.results import read_dat
 from foamsmc.config.case import load_case
 from foamsmc.foam import build_case, run_case
 from foamsmc.foam.post import read_press_dat
@@ -22,6 +23,8 @@ from foamsmc.foam.run import FoamRunError
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "tests" / "cases" / "tiny_strip.yaml"
+#: the two-way runs compared across decompositions converged further than the default 1e-3
+CONVERGED = ["numerics.foam.force_tolerance=1e-4"]
 SQUEEZE = ["material.viscosity.n=1", "material.viscosity.alpha1=0",
            "material.friction.lambda=0 Pa s/m", "material.fibers.volume_fraction=1e-4",
            "bundles.seed=1", "bundles.contact=false",   # rigid rods, each on its own
@@ -54,7 +57,8 @@ def runs(tmp_path_factory):
     for run in ("none_one_way", "none_two_way", "one_way", "two_way"):
         coupling = run.removeprefix("none_")
         d = tmp_path_factory.mktemp("coupling") / run
-        case = load_case(CASE, [*SQUEEZE, f"bundles.coupling={coupling}"])
+        case = load_case(CASE, [*SQUEEZE, f"bundles.coupling={coupling}",
+                                *(CONVERGED if run == "two_way" else [])])
         build_case(case, d)
         if run.startswith("none"):
             (d / "constant" / "bundleProperties").unlink()
@@ -170,7 +174,6 @@ def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
     h = press["h"][-1]
     z = last.nodes[:, 2]
     assert z.min() >= 0 and z.max() <= h                          # between the molds
-    from foamsmc.bundles.results import read_dat
     b = read_dat(d / "postProcessing" / "bundles.dat")
     assert b["lengthError"].max() < 0.01                          # lengths within 1 %
     # contact (on by default): the random stack's overlaps tolerated, none deepened by more
@@ -191,7 +194,7 @@ def test_two_ranks_move_the_coupled_bundles_as_one(runs, tmp_path):
 
     case, serial, _, ds = runs["two_way"]
     d = tmp_path / "two_ranks"
-    build_case(load_case(CASE, [*SQUEEZE, "bundles.coupling=two_way",
+    build_case(load_case(CASE, [*SQUEEZE, *CONVERGED, "bundles.coupling=two_way",
                                 "numerics.foam.processors=2"]), d)
     aligned_bundles(d / "constant" / "bundles.csv")
     run_case(d, progress=False)
@@ -203,7 +206,9 @@ def test_two_ranks_move_the_coupled_bundles_as_one(runs, tmp_path):
     b = read_csv(d / t / "bundles.csv", 1.0).nodes
     dx = np.abs(a - b).max()
     print(f"\n2 ranks vs serial, two-way: force {errF:.1e}, nodes {dx:.1e} m apart")
-    assert errF < 3e-3        # the outer iterations stop within force_tolerance 1e-3
+    # the outer iterations converge on the rods' stiffness from one side: at the default
+    # force_tolerance 1e-3 each run stops up to 3.5e-3 short, at 1e-4 1e-3 (1e-5: the same)
+    assert errF < 2e-3
     assert dx < 0.01 * SEGMENT
 
 
@@ -263,6 +268,12 @@ def test_resumed_bundles_continue_the_coupling(tmp_path):
     print(f"\nresumed at 5 ms against the whole run, two-way bundles: force at 10 ms {err:+.2%}")
     # the resumed run takes other steps after the restart (the coupling's step dependence)
     assert abs(err) < 0.01
+    # bundles.dat keeps the steps before the restart, as press.dat does
+    wb = read_dat(whole / "postProcessing" / "bundles.dat")
+    pb = read_dat(part / "postProcessing" / "bundles.dat")
+    before = wb["t"][wb["t"] <= 0.005 + 1e-9]
+    assert np.array_equal(pb["t"][:len(before)], before) and pb["t"][-1] == pytest.approx(0.01)
+    assert np.all(np.diff(pb["matrixSeconds"]) >= 0)
 
     # without the bundles of its start time a resumed run stops and says why
     (part / "0.01" / "bundles.csv").unlink()

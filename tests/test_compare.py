@@ -56,6 +56,24 @@ def test_differences_against_a_shifted_copy(oned_run, tmp_path):
     assert "RMS dF" in text and (tmp_path / "cmp" / "compare.png").stat().st_size > 1000
 
 
+def test_a_run_that_never_switched_is_aligned_from_contact(oned_run, tmp_path):
+    """Without a switch of its own a run is drawn against the first run's switch: the 1D run
+    with its switch times removed differs from itself by nothing."""
+    _, d = oned_run
+    rows = list(csv.DictReader((d / "timeseries.csv").open()))
+    with (tmp_path / "timeseries.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=rows[0].keys())
+        w.writeheader()
+        for row in rows:
+            row["t_rel"] = ""
+            w.writerow(row)
+    compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
+    table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
+    assert table[1]["switch (s after contact)"] == ""
+    assert float(table[1]["RMS dF"]) == pytest.approx(0.0, abs=1e-9)
+    assert float(table[1]["RMS dp_P1"]) == pytest.approx(0.0, abs=1e-9)
+
+
 def test_missing_or_bad_timeseries(tmp_path):
     with pytest.raises(InputError, match="no timeseries.csv"):
         load_frame(tmp_path)

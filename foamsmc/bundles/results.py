@@ -49,14 +49,28 @@ def written(case_dir: str | Path) -> list[tuple[float, Path]]:
 
 def read_dat(path: str | Path) -> dict[str, np.ndarray]:
     """postProcessing/bundles.dat as columns (SI), named by its header line (``# t(s)
-    lengthError dragX(N) ...``; a run of an older smcFoam has fewer columns)."""
+    lengthError dragX(N) ...``; a run of an older smcFoam has fewer columns), sorted by time.
+
+    A resumed run appends: a time written twice keeps its last line, and the CPU seconds,
+    which count from each start, are summed over the starts (``matrixSeconds`` and
+    ``bundleSeconds`` are then the whole run's so far)."""
     path = Path(path)
     with path.open() as f:
         head = f.readline()
     names = [re.sub(r"\(.*\)$", "", w) for w in head.lstrip("#").split()] \
         if head.startswith("#") else list(DAT_COLUMNS)
     rows = np.loadtxt(path, comments="#", ndmin=2)
-    return {k: rows[:, i] for i, k in enumerate(names) if i < rows.shape[1]}
+    cols = {k: rows[:, i] for i, k in enumerate(names) if i < rows.shape[1]}
+    for k in ("matrixSeconds", "bundleSeconds"):
+        if k in cols:
+            step = np.diff(cols[k], prepend=0.0)
+            restart = step < 0                     # a new start counts from zero again
+            step[restart] = cols[k][restart]
+            cols[k] = np.cumsum(step)
+    t = cols[names[0]]
+    keep = np.sort(len(t) - 1 - np.unique(t[::-1], return_index=True)[1])
+    keep = keep[np.argsort(t[keep], kind="stable")]
+    return {k: v[keep] for k, v in cols.items()}
 
 
 def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) -> list[str]:

@@ -6,7 +6,8 @@
 // bundles' contact (pairs touching, initial overlaps still tolerated, pairs
 // beyond them by more than 10 % of 2R, the largest overlap beyond them
 // relative to 2R, sums of
-// the normal and the lubrication forces' magnitudes)
+// the normal and the lubrication forces' magnitudes). A restart appends, as
+// to press.dat; the CPU seconds count from the restart.
 
 autoPtr<bundleCloud> bundles;
 autoPtr<OFstream> bundlesDat;
@@ -20,11 +21,25 @@ if (isFile(runTime.globalPath()/runTime.constant()/"bundleProperties"))
     {
         const fileName dir(runTime.globalPath()/"postProcessing");
         mkDir(dir);
-        bundlesDat.reset(new OFstream(dir/"bundles.dat"));
-        bundlesDat()
-            << "# t(s) lengthError dragX(N) dragY(N) dragZ(N) power(W)"
-            << " reactionX(N) reactionY(N) reactionZ(N)"
-            << " matrixSeconds bundleSeconds contacts toleratedContacts deepContacts overlap"
-            << " contactForce(N) lubricationForce(N)" << nl;
+        const bool append = restart && isFile(dir/"bundles.dat");
+        bundlesDat.reset
+        (
+            new OFstream
+            (
+                dir/"bundles.dat",
+                IOstream::ASCII,
+                IOstream::currentVersion,
+                IOstream::UNCOMPRESSED,
+                append
+            )
+        );
+        if (!append)
+        {
+            bundlesDat()
+                << "# t(s) lengthError dragX(N) dragY(N) dragZ(N) power(W)"
+                << " reactionX(N) reactionY(N) reactionZ(N)"
+                << " matrixSeconds bundleSeconds contacts toleratedContacts deepContacts overlap"
+                << " contactForce(N) lubricationForce(N)" << nl;
+        }
     }
 }

@@ -4,12 +4,17 @@
 // the gap. Those coefficients resist the flow's variation across the gap
 // but not its plug modes (uniform in z), which carry the flow front and the
 // compaction: pEqn.H (SIMPLEC across the gap) and UEqn.H (U's relaxation)
-// leave them out. Per cell, not per unit volume.
+// leave them out. Per cell, not per unit volume. alongGapCoupling: the
+// same over the other faces (pEqn.H counts the bundles' stabilisation there).
 
 namespace Foam
 {
 
-inline tmp<scalarField> gapCoupling(const fvVectorMatrix& M)
+inline tmp<scalarField> faceCoupling
+(
+    const fvVectorMatrix& M,
+    const bool acrossGap
+)
 {
     const fvMesh& mesh = M.psi().mesh();
     tmp<scalarField> tH1(new scalarField(mesh.nCells(), Zero));
@@ -25,11 +30,25 @@ inline tmp<scalarField> gapCoupling(const fvVectorMatrix& M)
 
     forAll(own, facei)
     {
-        const scalar w = sqr(Sf[facei].z()/magSf[facei]);
+        const scalar across = sqr(Sf[facei].z()/magSf[facei]);
+        const scalar w = acrossGap ? across : 1 - across;
         H1[own[facei]] -= w*upper[facei];
         H1[nei[facei]] -= w*lower[facei];
     }
     return tH1;
+}
+
+
+inline tmp<scalarField> gapCoupling(const fvVectorMatrix& M)
+{
+    return faceCoupling(M, true);
+}
+
+
+//- The same over the faces along the gap (weights 1 - (n.e_z)^2)
+inline tmp<scalarField> alongGapCoupling(const fvVectorMatrix& M)
+{
+    return faceCoupling(M, false);
 }
 
 } // End namespace Foam

@@ -47,6 +47,10 @@
             );
             scalarField& H1 = tH1.ref().primitiveFieldRef();
             H1 = gapCoupling(UEqn);
+            if (bundleCoupling.size())
+            {
+                H1 += bundleCoupling;
+            }
             H1 /= mesh.V().field();
             tH1.ref().correctBoundaryConditions();
         }
