@@ -516,6 +516,7 @@ void Foam::bundleCloud::weigh
 
 void Foam::bundleCloud::react
 (
+    const labelPair& segments,
     const vectorField& uRel,
     const List<symmTensor>& R,
     const vectorField& p,
@@ -527,11 +528,13 @@ void Foam::bundleCloud::react
 
     // Drag and its power
     power_ = 0;
-    forAll(uRel, j)
+    drag_ = Zero;
+    for (label j = segments.first(); j < segments.second(); ++j)
     {
         drag_[j] = eta_[j]*rest_[j]*(R[j] & uRel[j]);
         power_ += drag_[j] & uRel[j];
     }
+    reduce(power_, sumOp<scalar>());
 
     reactionF_ = Zero;
     reactionK_ = 0;
@@ -552,7 +555,7 @@ void Foam::bundleCloud::react
     scalarField K(n, Zero);
     List<fourthMoment> B(n);
     symmTensorField T(n, Zero);
-    forAll(segments_, j)
+    for (label j = segments.first(); j < segments.second(); ++j)
     {
         // the centres with SMC in reach, once each
         const label ma = nearest[segments_[j].first()];
@@ -572,6 +575,28 @@ void Foam::bundleCloud::react
             K[m2[e]] += f*k;
             B[m2[e]].add(p[j], f*stretch);
             T[m2[e]] += f*stretch*cmptMag(sqr(p[j]));
+        }
+    }
+
+    // (every rank's share of the segments, summed)
+    if (Pstream::parRun())
+    {
+        Pstream::listCombineGather(F, plusEqOp<vector>());
+        Pstream::listCombineScatter(F);
+        Pstream::listCombineGather(K, plusEqOp<scalar>());
+        Pstream::listCombineScatter(K);
+        Pstream::listCombineGather(T, plusEqOp<symmTensor>());
+        Pstream::listCombineScatter(T);
+        scalarField b(15*n);
+        forAll(B, m)
+        {
+            for (label c = 0; c < 15; ++c) b[15*m + c] = B[m].components()[c];
+        }
+        Pstream::listCombineGather(b, plusEqOp<scalar>());
+        Pstream::listCombineScatter(b);
+        forAll(B, m)
+        {
+            for (label c = 0; c < 15; ++c) B[m].components()[c] = b[15*m + c];
         }
     }
 
@@ -689,6 +714,16 @@ void Foam::bundleCloud::touch
 
 Foam::scalar Foam::bundleCloud::project(pointField& x) const
 {
+    return project(x, labelPair(0, size()));
+}
+
+
+Foam::scalar Foam::bundleCloud::project
+(
+    pointField& x,
+    const labelPair& bundles
+) const
+{
     // Per chain, Newton on the link multipliers: with node moves
     // dx_i = 2 (lambda_{i-1} s_{i-1} - lambda_i s_i) (equal node weights,
     // s_k = x_{k+1} - x_k) the linearised constraints |s_k|^2 = l_k^2 are
@@ -699,7 +734,7 @@ Foam::scalar Foam::bundleCloud::project(pointField& x) const
     scalar err = 0;
     DynamicList<vector> s;
     DynamicList<scalar> lambda, cp, dp;
-    for (label b = 0; b < size(); ++b)
+    for (label b = bundles.first(); b < bundles.second(); ++b)
     {
         const label first = start_[b], K = start_[b + 1] - first - 1;
         const label seg0 = first - b;
@@ -746,6 +781,46 @@ Foam::scalar Foam::bundleCloud::project(pointField& x) const
         err = max(err, e);
     }
     return err;
+}
+
+
+Foam::labelPair Foam::bundleCloud::share(const label proc) const
+{
+    const scalar n = size(), p = Pstream::nProcs();
+    return labelPair
+    (
+        label(n*proc/p),
+        proc == Pstream::nProcs() - 1 ? size() : label(n*(proc + 1)/p)
+    );
+}
+
+
+void Foam::bundleCloud::gatherShares(pointField& x, labelList& nearest) const
+{
+    if (!Pstream::parRun()) return;
+    const label me = Pstream::myProcNo();
+    List<pointField> xs(Pstream::nProcs());
+    List<labelList> ns(Pstream::nProcs());
+    {
+        const labelPair mine(share());
+        const label n0 = start_[mine.first()];
+        const label n = start_[mine.second()] - n0;
+        xs[me] = SubList<point>(x, n, n0);
+        ns[me] = SubList<label>(nearest, n, n0);
+    }
+    Pstream::gatherList(xs);
+    Pstream::scatterList(xs);
+    Pstream::gatherList(ns);
+    Pstream::scatterList(ns);
+    forAll(xs, proc)
+    {
+        const label n0 = start_[share(proc).first()];
+        forAll(xs[proc], i)
+        {
+            x[n0 + i] = xs[proc][i];
+            nearest[n0 + i] = ns[proc][i];
+        }
+    }
 }
 
 
@@ -920,22 +995,31 @@ void Foam::bundleCloud::move
     // CPU seconds, as smcFoam's elapsedCpuTime they are compared with
     const cpuTimePosix timer;
 
-    // Midpoint rule in the flow of the step (one set of fits for both)
+    // Each rank moves its share of the bundles through the flow (each
+    // chain on its own: the same as serial), then every rank has them all
+    // for contact, the drag and the output. Midpoint rule in the flow of
+    // the step (one set of fits for both).
+    const labelPair mine(share());
+    const label n0 = start_[mine.first()];
+    const label nMine = start_[mine.second()] - n0;
+    const label s0 = n0 - mine.first();
+    const label s1 = start_[mine.second()] - mine.second();
     const cellFits fits(fitCells(U, alpha));
-    labelList nearest;
-    const vectorField v0(sample(fits, x_, nearest));
-    const pointField xh(x_ + 0.5*dt*v0);
-    const vectorField vh(sample(fits, xh, nearest));
+    labelList nearestMine;
+    const pointField xMine(SubList<point>(x_, nMine, n0));
+    const vectorField v0(sample(fits, xMine, nearestMine));
+    const vectorField vh(sample(fits, xMine + 0.5*dt*v0, nearestMine));
     split_[0] += timer.cpuTimeIncrement();
-    pointField x(x_ + dt*vh);
+    pointField x(x_);
+    labelList nearest(x_.size(), -1);
     const Pair<scalar> molds(moldRange());
 
     // Segments the molds or contact moved: held by them, not by the flow
     boolList held(segments_.size(), false);
     const scalar tiny = 1e-9*radius_;
-    auto hold = [&](const pointField& free)
+    auto hold = [&](const pointField& free, const label from, const label to)
     {
-        forAll(segments_, s)
+        for (label s = from; s < to; ++s)
         {
             const label a = segments_[s].first(), b = segments_[s].second();
             held[s] =
@@ -945,11 +1029,20 @@ void Foam::bundleCloud::move
         }
     };
     {
+        forAll(xMine, i)
+        {
+            x[n0 + i] = xMine[i] + dt*vh[i];
+            nearest[n0 + i] = nearestMine[i];
+        }
         const pointField free(x);
-        keepBetweenMolds(x, molds);
-        hold(free);
+        for (label i = n0; i < n0 + nMine; ++i)
+        {
+            x[i].z() = min(max(x[i].z(), molds.first()), molds.second());
+        }
+        hold(free, s0, s1);
     }
-    project(x);
+    project(x, mine);
+    gatherShares(x, nearest);
     split_[1] += timer.cpuTimeIncrement();
 
     // The matrix around the nodes' midpoint positions: the segments'
@@ -960,7 +1053,7 @@ void Foam::bundleCloud::move
     {
         const pointField free(x);
         touch(x, dt, molds);
-        hold(free);
+        hold(free, s0, s1);
     }
     split_[2] += timer.cpuTimeIncrement();
 
@@ -968,18 +1061,18 @@ void Foam::bundleCloud::move
     // its nodes' midpoint samples, exact in a linear flow like the fit
     // itself) against its own (contact included); with it the reaction on
     // the matrix
-    vectorField uRel(segments_.size());
-    List<symmTensor> R(segments_.size());
-    vectorField p(segments_.size());
-    forAll(segments_, s)
+    vectorField uRel(segments_.size(), Zero);
+    List<symmTensor> R(segments_.size(), Zero);
+    vectorField p(segments_.size(), Zero);
+    for (label s = s0; s < s1; ++s)
     {
         const label a = segments_[s].first(), b = segments_[s].second();
         const vector vs(0.5*(x[a] + x[b] - x_[a] - x_[b])/dt);
-        uRel[s] = 0.5*(vh[a] + vh[b]) - vs;
+        uRel[s] = 0.5*(vh[a - n0] + vh[b - n0]) - vs;
         p[s] = normalised(x[b] - x[a]);
         R[s] = resistance(p[s]);
     }
-    react(uRel, R, p, nearest, held);
+    react(labelPair(s0, s1), uRel, R, p, nearest, held);
     if (twoWay_)
     {
         stress0_ = stress(fvc::grad(U))().primitiveField();
@@ -993,7 +1086,7 @@ void Foam::bundleCloud::move
 
 Foam::vector Foam::bundleCloud::totalDrag() const
 {
-    return sum(drag_);
+    return gSum(drag_);
 }
 
 

@@ -61,9 +61,12 @@ Description
     forces reach the matrix through it.
 
     Parallel: every rank holds all bundles; each sums its own cells'
-    contributions to the least-squares sums, a global sum makes every rank
-    move the bundles identically, so bundles cross processor boundaries
-    freely and a decomposed run moves them as the serial one does.
+    contributions to the least-squares sums (a global sum), moves its share
+    of the bundles through the flow (each chain on its own) and takes its
+    share's drag; the shares' nodes are gathered on every rank and the
+    drag's sums at the centres summed over the ranks. Contact runs on all
+    bundles on every rank. So bundles cross processor boundaries freely and
+    a decomposed run moves them as the serial one does.
 
     The cell centres' neighbourhoods (the fits, the reaction's weights) come
     from an indexedOctree, O(N log N) for N cells, kept as Verlet lists:
@@ -267,8 +270,18 @@ class bundleCloud
             const pointField& centres
         ) const;
 
-        //- Restore the segment lengths; returns the largest relative error
+        //- Restore the segment lengths of the bundles [first, last) (all
+        //  by default); returns the largest relative error
         scalar project(pointField& x) const;
+        scalar project(pointField& x, const labelPair& bundles) const;
+
+        //- The share [first, last) of the bundles that rank proc moves
+        //  through the flow: contiguous, in rank order
+        labelPair share(const label proc = Pstream::myProcNo()) const;
+
+        //- Every rank's share of the nodes x and of their nearest centres,
+        //  from that rank, on every rank
+        void gatherShares(pointField& x, labelList& nearest) const;
 
         //- Octree of the points (null without points)
         static autoPtr<indexedOctree<treeDataPoint>> tree
@@ -291,12 +304,14 @@ class bundleCloud
             const volScalarField& mu
         );
 
-        //- Drag of the segments from their velocities relative to the
-        //  matrix; with twoWay its reaction, the bundles' stretching moment
-        //  and the held segments' implicit coefficient, from the nodes'
-        //  nearest centres spread with weigh()'s weights
+        //- Drag of the segments [first, last) from their velocities
+        //  relative to the matrix (the others' drag zero); with twoWay its
+        //  reaction, the bundles' stretching moment and the held segments'
+        //  implicit coefficient, from the nodes' nearest centres summed
+        //  over the ranks and spread with weigh()'s weights
         void react
         (
+            const labelPair& segments,
             const vectorField& uRel,
             const List<symmTensor>& R,
             const vectorField& p,
