@@ -171,34 +171,36 @@ def test_parallel_run_matches_serial(friction_run, tmp_path):
 
 
 def test_resume_after_the_switch_continues_the_run(tmp_path):
-    """A run stopped after the switch to force control and resumed from its last written time
-    gives the press history of the uninterrupted run: the controller's state (mode, speed,
-    measured sensitivity) and the vent's SMC tally come back from <time>/uniform/pressState,
-    and press.dat keeps the lines from before the restart. The resume runs on 2 ranks
-    (decomposePar carries the state to the processors)."""
+    """A run stopped after the switch to force control (at 35 ms, between write times) and
+    resumed from its last time gives the press history of the uninterrupted run: the
+    controller's state (mode, speed, measured sensitivity) and the vent's SMC tally come back
+    from <time>/uniform/pressState, and press.dat keeps the lines from before the restart. The
+    resume runs on 2 ranks (decomposePar carries the state to the processors)."""
     overrides = [*NO_FIBERS, "press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
                  "output.max_time=60 ms"]
     whole, part = tmp_path / "whole", tmp_path / "part"
     build_case(tiny(*overrides), whole)
-    build_case(tiny(*overrides[:-1], "output.max_time=30 ms"), part)
+    build_case(tiny(*overrides[:-1], "output.max_time=35 ms"), part)
     run_case(whole, progress=False)
     run_case(part, progress=False)
+    # the step that ends a run is written whatever the write interval (10 ms here)
+    assert (part / "0.035" / "U").is_file()
     a = press(whole)
     t_switch = a["t"][np.argmax(a["mode"] == "force")]
-    assert 0 < t_switch < 0.03, "the switch must come before the stop at 30 ms"
+    assert 0 < t_switch < 0.035, "the switch must come before the stop at 35 ms"
     cd = part / "system" / "controlDict"
-    cd.write_text(cd.read_text().replace("endTime         0.03;", "endTime         0.06;"))
+    cd.write_text(cd.read_text().replace("endTime         0.035;", "endTime         0.06;"))
     assert "0.06" in cd.read_text()
     run_case(part, np=2, resume=True, progress=False)
     b = press(part)
     assert b["t"][0] == a["t"][0] and b["t"][-1] == pytest.approx(0.06)   # nothing lost
-    late = a["t"] > 0.03
-    assert (b["mode"][b["t"] > 0.03] == "force").all()
+    late = a["t"] > 0.035
+    assert (b["mode"][b["t"] > 0.035] == "force").all()
     Fb = np.interp(a["t"][late], b["t"], b["F"])
     errF = np.abs(Fb / a["F"][late] - 1).max()
     hb = np.interp(a["t"][late], b["t"], b["h"])
     errh = np.abs(hb - a["h"][late]).max()
-    print(f"\nresumed at 30 ms against the whole run: force {errF:.2e}, gap {errh * 1e9:.1f} nm")
+    print(f"\nresumed at 35 ms against the whole run: force {errF:.2e}, gap {errh * 1e9:.1f} nm")
     # the outer iterations stop within force_tolerance (1e-3): a restart from the written
     # fields may stop them an iteration apart
     assert errF < 3e-3 and errh < 1e-7

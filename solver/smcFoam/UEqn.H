@@ -74,14 +74,14 @@
           + fvc::laplacian(etaS, U);
     }
 
-    // The bundles' drag on the matrix (two-way coupling)
-    // The bundles' stabilisation along the gap (both-sides diffusion, zero
-    // when converged) couples the cell with its neighbours as strongly as it
-    // adds to the diagonal, for every velocity component. pEqn.H's SIMPLEC
-    // counts it with the coupling across the gap; else the pressure saw the
-    // cells as far stiffer than they are, and the outer iterations of the
-    // 75 % trial diverged by a vertical mode (U_z across the gap, p linear
-    // in z) that nothing but the paste resists.
+    // The bundles' drag on the matrix (two-way coupling). Their
+    // stabilisation along the gap (both-sides diffusion, zero when
+    // converged) couples a cell with its neighbours as strongly as it adds
+    // to the diagonal, for every velocity component: pEqn.H's SIMPLEC counts
+    // it with the coupling across the gap. Else the pressure saw the cells
+    // as far stiffer than they are, and the outer iterations of the 75 %
+    // trial diverged by a vertical mode (U_z across the gap, p linear in z)
+    // that only the paste resists.
     scalarField bundleCoupling;
     if (twoWayBundles)
     {

@@ -38,6 +38,14 @@ runTime.setDeltaT
         const scalar n = std::ceil(remaining/dt - 1e-9);
         runTime.setDeltaT(remaining/n, false);
     }
+
+    // The step that ends the run is written whatever the write interval:
+    // a run that stops at endTime keeps its last state (a restart and post
+    // need it; reconstructPar found no time to reconstruct)
+    if (remaining < 1.5*runTime.deltaTValue())
+    {
+        runTime.writeOnce();
+    }
 }
 
 Info<< "deltaT = " <<  runTime.deltaTValue() << endl;
