@@ -38,16 +38,25 @@ def test_frame_round_trip_and_metrics(oned_run):
     assert metrics(cut, 800.0)["fill (s after switch)"] == m["fill (s after switch)"]
 
 
-def test_differences_against_a_shifted_copy(oned_run, tmp_path):
-    _, d = oned_run
-    rows = list(csv.DictReader((d / "timeseries.csv").open()))
-    with (tmp_path / "timeseries.csv").open("w", newline="") as fh:
+def copy_run(source, target, change) -> None:
+    """target/timeseries.csv: source's with ``change(row)`` applied to every row."""
+    rows = list(csv.DictReader((source / "timeseries.csv").open()))
+    with (target / "timeseries.csv").open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=rows[0].keys())
         w.writeheader()
         for row in rows:
-            row["F"] = f"{float(row['F']) + 10.0:.4f}"
-            row["p_P1"] = f"{float(row['p_P1']) + 2.0:.5f}"
+            change(row)
             w.writerow(row)
+
+
+def test_differences_against_a_shifted_copy(oned_run, tmp_path):
+    _, d = oned_run
+
+    def shift(row):
+        row["F"] = f"{float(row['F']) + 10.0:.4f}"
+        row["p_P1"] = f"{float(row['p_P1']) + 2.0:.5f}"
+
+    copy_run(d, tmp_path, shift)
     text = compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
     table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
     assert float(table[1]["RMS dF"]) == pytest.approx(10.0, abs=1e-3)
@@ -60,13 +69,7 @@ def test_a_run_that_never_switched_is_aligned_from_contact(oned_run, tmp_path):
     """Without a switch of its own a run is drawn against the first run's switch: the 1D run
     with its switch times removed differs from itself by nothing."""
     _, d = oned_run
-    rows = list(csv.DictReader((d / "timeseries.csv").open()))
-    with (tmp_path / "timeseries.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=rows[0].keys())
-        w.writeheader()
-        for row in rows:
-            row["t_rel"] = ""
-            w.writerow(row)
+    copy_run(d, tmp_path, lambda row: row.update(t_rel=""))
     compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
     table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
     assert table[1]["switch (s after contact)"] == ""
