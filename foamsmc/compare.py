@@ -7,6 +7,7 @@ F kN, X mm, p_<sensor> bar, Axx ...); columns a run lacks are left out of its cu
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 import numpy as np
@@ -100,13 +101,16 @@ def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str
     for lab, fr in zip(labels, frames):
         rows.append({"run": lab, **metrics(fr, tool_length), **(differences(frames[0], fr) if fr is not frames[0] else {})})
     keys = ["run"] + sorted({k for r in rows for k in r if k != "run"}, key=lambda k: (k.startswith("RMS"), k))
-    lines = [",".join(keys)] + [",".join(r["run"] if k == "run" else
-                                         ("" if k not in r or np.isnan(r[k]) else f"{r[k]:.5g}") for k in keys)
-                                for r in rows]
-    (outdir / "compare.csv").write_text("\n".join(lines) + "\n")
+    with (outdir / "compare.csv").open("w", newline="") as fh:      # labels may hold commas
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(keys)
+        w.writerows([r["run"] if k == "run" else
+                     ("" if k not in r or np.isnan(r[k]) else f"{r[k]:.5g}") for k in keys]
+                    for r in rows)
     width = max(len(k) for k in keys)
-    text = [f"{'':{width}}  " + "  ".join(f"{lab[-18:]:>18}" for lab in labels)]
+    col = max([18, *(len(lab) for lab in labels)])       # whole labels: they name the runs
+    text = [f"{'':{width}}  " + "  ".join(f"{lab:>{col}}" for lab in labels)]
     for k in keys[1:]:
         text.append(f"{k:{width}}  " + "  ".join(
-            f"{r[k]:>18.5g}" if k in r and not np.isnan(r[k]) else f"{'':>18}" for r in rows))
+            f"{r[k]:>{col}.5g}" if k in r and not np.isnan(r[k]) else f"{'':>{col}}" for r in rows))
     return "\n".join(text)

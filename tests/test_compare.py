@@ -67,10 +67,13 @@ def test_differences_against_a_shifted_copy(oned_run, tmp_path):
 
 def test_a_run_that_never_switched_is_aligned_from_contact(oned_run, tmp_path):
     """Without a switch of its own a run is drawn against the first run's switch: the 1D run
-    with its switch times removed differs from itself by nothing."""
+    with its switch times removed differs from itself by nothing. Its label, with a comma,
+    stands whole in the text and in compare.csv."""
     _, d = oned_run
     copy_run(d, tmp_path, lambda row: row.update(t_rel=""))
-    compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
+    label = "smcFoam + bundles, contact 1000 N/m"
+    text = compare([d, tmp_path], ["a", label], tmp_path / "cmp")
+    assert label in text.splitlines()[0]                       # labels are not cut
     table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
     assert table[1]["switch (s after contact)"] == ""
     assert float(table[1]["RMS dF"]) == pytest.approx(0.0, abs=1e-9)
