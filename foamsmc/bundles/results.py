@@ -17,6 +17,7 @@ import re
 import numpy as np
 
 from foamsmc.bundles.generation import Bundles, write_vtu
+from foamsmc.foam.post import last_line_of_each_time
 
 #: What smcFoam writes per step (postProcessing/bundles.dat), in order.
 DAT_COLUMNS = ("t", "lengthError", "dragX", "dragY", "dragZ", "power", "reactionX",
@@ -67,9 +68,7 @@ def read_dat(path: str | Path) -> dict[str, np.ndarray]:
             restart = step < 0                     # a new start counts from zero again
             step[restart] = cols[k][restart]
             cols[k] = np.cumsum(step)
-    t = cols[names[0]]
-    keep = np.sort(len(t) - 1 - np.unique(t[::-1], return_index=True)[1])
-    keep = keep[np.argsort(t[keep], kind="stable")]
+    keep = last_line_of_each_time(cols[names[0]])
     return {k: v[keep] for k, v in cols.items()}
 
 

@@ -76,9 +76,14 @@ def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
         except ValueError:
             bad = next(n for n, vals in rows if not _is_number(vals[j]))
             raise InputError(f"column '{name}': not a number", file=str(path), line=bad) from None
-    t = cols["t"]
-    last = len(t) - 1 - np.unique(t[::-1], return_index=True)[1]     # last line of each time
+    last = last_line_of_each_time(cols["t"])
     return {k: v[last] for k, v in cols.items()}
+
+
+def last_line_of_each_time(t: np.ndarray) -> np.ndarray:
+    """Indices of the last line of each time in ``t``, in increasing time (a resumed run
+    appends the lines after its restart time again)."""
+    return len(t) - 1 - np.unique(t[::-1], return_index=True)[1]
 
 
 def _is_number(s: str) -> bool:

@@ -3,6 +3,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "bundleCloud.H"
+#include "rankShare.H"
 #include "fvMatrices.H"
 #include "fvmSup.H"
 #include "fvmLaplacian.H"
@@ -784,17 +785,6 @@ Foam::scalar Foam::bundleCloud::project
 }
 
 
-Foam::labelPair Foam::bundleCloud::share(const label proc) const
-{
-    const scalar n = size(), p = Pstream::nProcs();
-    return labelPair
-    (
-        label(n*proc/p),
-        proc == Pstream::nProcs() - 1 ? size() : label(n*(proc + 1)/p)
-    );
-}
-
-
 void Foam::bundleCloud::gatherShares(pointField& x, labelList& nearest) const
 {
     if (!Pstream::parRun()) return;
@@ -802,7 +792,7 @@ void Foam::bundleCloud::gatherShares(pointField& x, labelList& nearest) const
     List<pointField> xs(Pstream::nProcs());
     List<labelList> ns(Pstream::nProcs());
     {
-        const labelPair mine(share());
+        const labelPair mine(rankShare(size()));
         const label n0 = start_[mine.first()];
         const label n = start_[mine.second()] - n0;
         xs[me] = SubList<point>(x, n, n0);
@@ -814,7 +804,7 @@ void Foam::bundleCloud::gatherShares(pointField& x, labelList& nearest) const
     Pstream::scatterList(ns);
     forAll(xs, proc)
     {
-        const label n0 = start_[share(proc).first()];
+        const label n0 = start_[rankShare(size(), proc).first()];
         forAll(xs[proc], i)
         {
             x[n0 + i] = xs[proc][i];
@@ -999,7 +989,7 @@ void Foam::bundleCloud::move
     // chain on its own: the same as serial), then every rank has them all
     // for contact, the drag and the output. Midpoint rule in the flow of
     // the step (one set of fits for both).
-    const labelPair mine(share());
+    const labelPair mine(rankShare(size()));
     const label n0 = start_[mine.first()];
     const label nMine = start_[mine.second()] - n0;
     const label s0 = n0 - mine.first();
@@ -1035,10 +1025,7 @@ void Foam::bundleCloud::move
             nearest[n0 + i] = nearestMine[i];
         }
         const pointField free(x);
-        for (label i = n0; i < n0 + nMine; ++i)
-        {
-            x[i].z() = min(max(x[i].z(), molds.first()), molds.second());
-        }
+        keepBetweenMolds(x, molds);     // (the other shares come from their ranks)
         hold(free, s0, s1);
     }
     project(x, mine);

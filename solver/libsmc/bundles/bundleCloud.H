@@ -275,12 +275,8 @@ class bundleCloud
         scalar project(pointField& x) const;
         scalar project(pointField& x, const labelPair& bundles) const;
 
-        //- The share [first, last) of the bundles that rank proc moves
-        //  through the flow: contiguous, in rank order
-        labelPair share(const label proc = Pstream::myProcNo()) const;
-
-        //- Every rank's share of the nodes x and of their nearest centres,
-        //  from that rank, on every rank
+        //- Every rank's share (rankShare) of the nodes x and of their
+        //  nearest centres, from that rank, on every rank
         void gatherShares(pointField& x, labelList& nearest) const;
 
         //- Octree of the points (null without points)

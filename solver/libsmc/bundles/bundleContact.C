@@ -3,6 +3,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "bundleContact.H"
+#include "rankShare.H"
 #include "boundBox.H"
 #include "DynamicList.H"
 #include "Pstream.H"
@@ -43,25 +44,6 @@ namespace
             }
         }
     };
-
-    //- This rank's share [begin, end) of n items: contiguous ranges in rank
-    //  order, so the shares joined are the serial order
-    Foam::labelPair share(const Foam::label n)
-    {
-        if (!Foam::Pstream::parRun())
-        {
-            return Foam::labelPair(0, n);
-        }
-        const Foam::scalar p = Foam::Pstream::nProcs();
-        const Foam::label me = Foam::Pstream::myProcNo();
-        return Foam::labelPair
-        (
-            Foam::label(Foam::scalar(n)*me/p),
-            me == Foam::Pstream::nProcs() - 1
-          ? n
-          : Foam::label(Foam::scalar(n)*(me + 1)/p)
-        );
-    }
 
     //- values[k] of the pairs from[k] at the pairs to (0 for the others);
     //  both lists sorted
@@ -341,7 +323,7 @@ void Foam::bundleContact::detect
     // order, and a share per rank with the moves summed put a 2-rank run
     // 0.44 mm (18 % of a segment) from the serial one after 50 steps. The
     // search is shared: each rank the pairs of its first segments
-    const labelPair mine(share(n));
+    const labelPair mine(rankShare(n));
     DynamicList<labelPair> found(4*(mine.second() - mine.first()));
     const scalar reach2 = sqr(reach);
     for (label a = mine.first(); a < mine.second(); ++a)
@@ -546,7 +528,7 @@ void Foam::bundleContact::finish
     // allowance shrinks to the overlap left, and goes once it is open
     // (a pair out of the candidates has opened by more than the margin).
     // Each rank looks at its share of the pairs
-    const labelPair mine(share(pairs_.size()));
+    const labelPair mine(rankShare(pairs_.size()));
     DynamicList<labelPair> kept;
     DynamicList<scalar> left;
     contacts_ = 0;
