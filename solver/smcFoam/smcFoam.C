@@ -47,11 +47,23 @@ Description
 #include "moldForce.H"
 #include "gapCoupling.H"
 #include "mixedFvPatchFields.H"
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
 int main(int argc, char *argv[])
 {
+    #ifdef __GLIBC__
+    // Fields of the bundles' nodes (MB each) are made and dropped several
+    // times a step; glibc gave such blocks back to the kernel and faulted
+    // them in again (2.2 million page faults in 300 steps of the 25 %
+    // trial, a sixth of its wall time). Freed memory stays in the heap.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    #endif
+
     argList::addNote
     (
         "Compression molding of Sheet Molding Compound: two-phase (smc/air)"

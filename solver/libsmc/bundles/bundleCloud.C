@@ -165,6 +165,7 @@ void Foam::bundleCloud::fit
     const volVectorField& U,
     const volScalarField& alpha,
     const pointField& pts,
+    const labelList& which,
     neighbourList& list,
     vectorField& a,
     tensorField& g
@@ -181,7 +182,7 @@ void Foam::bundleCloud::fit
 
     scalarField r(n, radius_);
     List<scalar> S(nSums*n, Zero);
-    labelList todo(identity(n));
+    labelList todo(which);
 
     for (label pass = 0; pass < 6 && returnReduce(todo.size(), sumOp<label>()); ++pass)
     {
@@ -248,13 +249,11 @@ void Foam::bundleCloud::fit
         todo.transfer(again);
     }
 
-    a.setSize(n);
-    g.setSize(n);
-    a = Zero;
-    g = Zero;
-    forAll(pts, j)
+    for (const label j : which)
     {
         const scalar* s = &S[nSums*j];
+        a[j] = Zero;
+        g[j] = Zero;
         if (s[0] <= 0) continue;
 
         // the sums relative to the weight: O(1) for any weight scale
@@ -302,40 +301,52 @@ void Foam::bundleCloud::fit
 }
 
 
-Foam::bundleCloud::cellFits Foam::bundleCloud::fitCells
-(
-    const volVectorField& U,
-    const volScalarField& alpha
-) const
+Foam::bundleCloud::cellFits Foam::bundleCloud::fitCells() const
 {
     cellFits fits;
     fits.C = globalCentres();
-    fit(U, alpha, fits.C, cellList_, fits.a, fits.g);
+    fits.a.setSize(fits.C.size(), Zero);
+    fits.g.setSize(fits.C.size(), Zero);
+    fits.fitted.setSize(fits.C.size(), false);
 
-    // The centres within 2 cellReach_ of each (the nodes' walks)
+    // The centres within 2 cellReach_ of each, nearest first (the nodes'
+    // walks look at them in that order and stop where none can be closer)
     fits.around.setSize(fits.C.size());
+    fits.around2.setSize(fits.C.size());
     autoPtr<indexedOctree<treeDataPoint>> search(tree(fits.C));
     forAll(fits.C, m)
     {
-        fits.around[m] = search().findSphere(fits.C[m], sqr(2*cellReach_));
+        labelList found(search().findSphere(fits.C[m], sqr(2*cellReach_)));
+        scalarList d2(found.size());
+        forAll(found, k)
+        {
+            d2[k] = magSqr(fits.C[found[k]] - fits.C[m]);
+        }
+        const labelList order(sortedOrder(d2));
+        labelList& near = fits.around[m];
+        scalarList& near2 = fits.around2[m];
+        near.setSize(found.size());
+        near2.setSize(found.size());
+        forAll(order, k)
+        {
+            near[k] = found[order[k]];
+            near2[k] = d2[order[k]];
+        }
     }
     return fits;
 }
 
 
-Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
+void Foam::bundleCloud::walk
 (
     const cellFits& fits,
-    const pointField& pts,
+    const pointField& q,
     labelList& nearest
 ) const
 {
     const pointField& centres = fits.C;
-    const vectorField& a = fits.a;
-    const tensorField& g = fits.g;
     const labelListList& around = fits.around;
-
-    const pointField q(inPlane(pts));
+    const List<scalarList>& around2 = fits.around2;
     autoPtr<indexedOctree<treeDataPoint>> search;
     if (last_.size() != q.size())
     {
@@ -343,14 +354,13 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
         last_ = -1;
     }
 
-    // The nearest centre by a walk from the last one: to the closest of
-    // the centres around while one is closer. A point in the mesh is
-    // within cellReach_ of its cell's centre, so where the walk ends that
-    // close, the nearest is within 2 cellReach_ of it, among those around,
-    // and the walk found it; otherwise (a first step, a point out of the
-    // mesh) the octree finds it.
-    tmp<vectorField> tu(new vectorField(q.size(), Zero));
-    vectorField& u = tu.ref();
+    // To the closest of the centres around while one is closer. A point in
+    // the mesh is within cellReach_ of its cell's centre, so where the walk
+    // ends that close, the nearest is within 2 cellReach_ of it, among
+    // those around, and the walk found it; otherwise (a first step, a point
+    // out of the mesh) the octree finds it. A centre closer to the point
+    // than the walk's centre is within twice the point's distance of it:
+    // a scan of the centres around, nearest first, stops beyond that.
     nearest.setSize(q.size());
     const scalar reach2 = sqr(cellReach_);
     forAll(q, j)
@@ -360,8 +370,13 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
         for (label at = best; at >= 0; )
         {
             const label from = at;
-            for (const label c : around[from])
+            const scalar beyond = 4*d2;
+            const labelList& near = around[from];
+            const scalarList& near2 = around2[from];
+            forAll(near, k)
             {
+                if (near2[k] > beyond) break;
+                const label c = near[k];
                 const scalar e = magSqr(centres[c] - q[j]);
                 if (e < d2)
                 {
@@ -384,9 +399,48 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
         }
         last_[j] = best;
         nearest[j] = best;
-        if (best >= 0)
+    }
+}
+
+
+Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
+(
+    const volVectorField& U,
+    const volScalarField& alpha,
+    cellFits& fits,
+    const pointField& pts,
+    labelList& nearest
+) const
+{
+    const pointField q(inPlane(pts));
+    walk(fits, q, nearest);
+
+    // The fits at the centres nearest to some rank's points, not made yet
+    // (most centres of a charge far from filling have no SMC in reach:
+    // their fits searched ever wider, for no point)
+    boolList need(fits.fitted);
+    need = false;
+    for (const label m : nearest)
+    {
+        if (m >= 0 && !fits.fitted[m]) need[m] = true;
+    }
+    if (Pstream::parRun())
+    {
+        Pstream::listCombineGather(need, orEqOp<bool>());
+        Pstream::listCombineScatter(need);
+    }
+    const labelList which(findIndices(need, true));
+    fit(U, alpha, fits.C, which, cellList_, fits.a, fits.g);
+    UIndirectList<bool>(fits.fitted, which) = true;
+
+    tmp<vectorField> tu(new vectorField(q.size(), Zero));
+    vectorField& u = tu.ref();
+    forAll(q, j)
+    {
+        const label m = nearest[j];
+        if (m >= 0)
         {
-            u[j] = a[best] + ((q[j] - centres[best]) & g[best]);
+            u[j] = fits.a[m] + ((q[j] - fits.C[m]) & fits.g[m]);
         }
     }
     return tu;
@@ -458,7 +512,7 @@ void Foam::bundleCloud::weigh
     const label n = centres.size();
 
     // Gaussian weights alpha V exp(-d^2/(2 (r/2)^2)) of this rank's cells
-    // around every cell centre of all ranks (cellList_, kept by fitCells),
+    // around every cell centre of all ranks (cellList_, kept by fit),
     // and their sums over all ranks
     kernelOffset_.setSize(n + 1);
     kernelOffset_[0] = 0;
@@ -994,11 +1048,14 @@ void Foam::bundleCloud::move
     const label nMine = start_[mine.second()] - n0;
     const label s0 = n0 - mine.first();
     const label s1 = start_[mine.second()] - mine.second();
-    const cellFits fits(fitCells(U, alpha));
+    cellFits fits(fitCells());
     labelList nearestMine;
     const pointField xMine(SubList<point>(x_, nMine, n0));
-    const vectorField v0(sample(fits, xMine, nearestMine));
-    const vectorField vh(sample(fits, xMine + 0.5*dt*v0, nearestMine));
+    const vectorField v0(sample(U, alpha, fits, xMine, nearestMine));
+    const vectorField vh
+    (
+        sample(U, alpha, fits, xMine + 0.5*dt*v0, nearestMine)
+    );
     split_[0] += timer.cpuTimeIncrement();
     pointField x(x_);
     labelList nearest(x_.size(), -1);

@@ -221,39 +221,54 @@ class bundleCloud
 
         //- Moving least squares of the matrix velocity around the points
         //  (alpha-weighted Gaussian weights over this rank's cells in reach,
-        //  summed over all ranks): value a and gradient g = grad(U) there
+        //  summed over all ranks): value a and gradient g = grad(U) there,
+        //  set at the points which only (the same on every rank)
         void fit
         (
             const volVectorField& U,
             const volScalarField& alpha,
             const pointField& pts,
+            const labelList& which,
             neighbourList& list,
             vectorField& a,
             tensorField& g
         ) const;
 
         //- The fits of the matrix velocity at the cell centres of all ranks
-        //  (so every rank evaluates every point alike): centres C, value a
-        //  and gradient g
+        //  (so every rank evaluates every point alike), made where a point
+        //  needs one: centres C, value a and gradient g, fitted or not yet
         struct cellFits
         {
             pointField C;
             vectorField a;
             tensorField g;
+            boolList fitted;
+
+            //- The centres within 2 cellReach_ of each, nearest first, and
+            //  their squared distances (m^2)
             labelListList around;
+            List<scalarList> around2;
         };
 
-        cellFits fitCells
+        //- The centres of all ranks and those around each, nothing fitted
+        cellFits fitCells() const;
+
+        //- The nearest centre of each point, by a walk from its last
+        void walk
         (
-            const volVectorField& U,
-            const volScalarField& alpha
+            const cellFits& fits,
+            const pointField& q,
+            labelList& nearest
         ) const;
 
         //- Matrix velocity at the points: the fit of the nearest cell centre
-        //  evaluated there, a + (x - C).g, exact in a linear flow
+        //  evaluated there, a + (x - C).g, exact in a linear flow. Fits the
+        //  centres any rank's points need (collective)
         tmp<vectorField> sample
         (
-            const cellFits& fits,
+            const volVectorField& U,
+            const volScalarField& alpha,
+            cellFits& fits,
             const pointField& pts,
             labelList& nearest
         ) const;
