@@ -318,7 +318,9 @@ void Foam::bundleContact::detect
     }
 
     // Each pair once: in the cell holding the lower corner of the overlap
-    // of their boxes. Every rank takes all pairs in the sweeps (as it moves
+    // of their boxes, the cell max(first[a], first[b]) (index is monotone):
+    // integers, and tested first, as most members of a cell share a
+    // corner in another cell with a. Every rank takes all pairs in the sweeps (as it moves
     // all bundles): Gauss-Seidel over a dense network is sensitive to the
     // order, and a share per rank with the moves summed put a 2-rank run
     // 0.44 mm (18 % of a segment) from the serial one after 50 steps. The
@@ -329,6 +331,7 @@ void Foam::bundleContact::detect
     for (label a = mine.first(); a < mine.second(); ++a)
     {
         const labelPair& A = segments[a];
+        const Vector<label>& firstA = first[a];
         const label from = found.size();
         auto candidates = [&](label i, label jj, label k, label cell)
         {
@@ -337,20 +340,21 @@ void Foam::bundleContact::detect
             {
                 const label b = members[e];
                 if (b <= a) break;
+                const Vector<label>& firstB = first[b];
+                if
+                (
+                    max(firstA.x(), firstB.x()) != i
+                 || max(firstA.y(), firstB.y()) != jj
+                 || max(firstA.z(), firstB.z()) != k
+                )
+                {
+                    continue;
+                }
                 if
                 (
                     lo[b].x() > hi[a].x() || lo[a].x() > hi[b].x()
                  || lo[b].y() > hi[a].y() || lo[a].y() > hi[b].y()
                  || lo[b].z() > hi[a].z() || lo[a].z() > hi[b].z()
-                )
-                {
-                    continue;
-                }
-                const point corner(max(lo[a], lo[b]));
-                if
-                (
-                    cells.index(corner, 0) != i || cells.index(corner, 1) != jj
-                 || cells.index(corner, 2) != k
                 )
                 {
                     continue;
