@@ -154,9 +154,10 @@ def test_without_contact_the_pair_interpenetrates(tmp_path):
 def test_dense_population_on_two_ranks_as_serial(tmp_path):
     """A dense planar-isotropic population (10 % fibers, 4-segment bundles) in planar
     elongation with contact, serial and on 2 ranks (each rank finds its share of the pairs,
-    the lists joined in rank order; every rank sweeps them all): nodes within 1 % of a segment
-    length of each other; the contact holds
-    (no pair more than 10 % of 2R beyond what it started with) and lengths stay exact."""
+    the lists joined in rank order, and sweeps its run of each phase's slabs, which share no
+    node): nodes within 1e-6 of a segment length of each other (the sums of the drag's order
+    aside, the same); the contact holds (no pair more than 10 % of 2R beyond what it started
+    with) and lengths stay exact."""
     from foamsmc.bundles import generate
     b = generate(0.03, 0.05, 4.5e-3, bundle_length=10e-3, segment_length=2.5e-3,
                  area=0.03e-6, volume_fraction=0.10, sheets=1, tagged=[], seed=4)
@@ -176,5 +177,5 @@ def test_dense_population_on_two_ranks_as_serial(tmp_path):
           f"them by > 10 % of 2R; 2 ranks vs serial {apart:.1e} m apart")
     assert contacts[-1] > 100
     assert deep.max() == 0
-    assert apart < 0.01 * 2.5e-3
+    assert apart < 1e-6 * 2.5e-3
     np.testing.assert_allclose(lengths, lengths0, rtol=1e-6)

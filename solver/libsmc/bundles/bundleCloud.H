@@ -64,9 +64,10 @@ Description
     contributions to the least-squares sums (a global sum), moves its share
     of the bundles through the flow (each chain on its own) and takes its
     share's drag; the shares' nodes are gathered on every rank and the
-    drag's sums at the centres summed over the ranks. Contact runs on all
-    bundles on every rank. So bundles cross processor boundaries freely and
-    a decomposed run moves them as the serial one does.
+    drag's sums at the centres summed over the ranks. Contact splits its
+    pairs between the ranks (bundleContact). So bundles cross processor
+    boundaries freely and a decomposed run moves them as the serial one
+    does.
 
     The cell centres' neighbourhoods (the fits, the reaction's weights) come
     from an indexedOctree, O(N log N) for N cells, kept as Verlet lists:

@@ -209,6 +209,8 @@ Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
     minGap_(dict.lookupOrDefault<scalar>("lubricationMinGap", 0.1*R)),
     sweeps_(dict.lookupOrDefault<label>("contactSweeps", 20)),
     tolerance_(dict.lookupOrDefault<scalar>("contactTolerance", 0.01)),
+    phaseStart_(label(0)),
+    mine_(labelPair(0, 0)),
     dt_(0),
     compliance_(0),
     contacts_(0),
@@ -243,6 +245,10 @@ void Foam::bundleContact::detect
 {
     pairs_.clear();
     allow_.clear();
+    order_.clear();
+    phaseStart_ = 0;
+    mine_ = labelPair(0, 0);
+    for (labelListList& nodes : phaseNodes_) nodes.clear();
     const label n = segments.size();
     if (n < 2) return;
 
@@ -320,11 +326,8 @@ void Foam::bundleContact::detect
     // Each pair once: in the cell holding the lower corner of the overlap
     // of their boxes, the cell max(first[a], first[b]) (index is monotone):
     // integers, and tested first, as most members of a cell share a
-    // corner in another cell with a. Every rank takes all pairs in the sweeps (as it moves
-    // all bundles): Gauss-Seidel over a dense network is sensitive to the
-    // order, and a share per rank with the moves summed put a 2-rank run
-    // 0.44 mm (18 % of a segment) from the serial one after 50 steps. The
-    // search is shared: each rank the pairs of its first segments
+    // corner in another cell with a. Each rank the pairs of its share of
+    // first segments
     const labelPair mine(rankShare(n));
     DynamicList<labelPair> found(4*(mine.second() - mine.first()));
     const scalar reach2 = sqr(reach);
@@ -390,6 +393,147 @@ void Foam::bundleContact::detect
 
     // The allowances of this step's pairs
     carry(allowedPairs_, allowed_, pairs_, allow_);
+
+    // A pair's nodes lie within the lengths of its segments and the reach
+    sweepOrder(x, segments, 2*longest + reach + R_);
+}
+
+
+void Foam::bundleContact::sweepOrder
+(
+    const pointField& x,
+    const List<labelPair>& segments,
+    const scalar width
+)
+{
+    // Slabs across the longest direction of the nodes' box; a pair in the
+    // slab of the least coordinate of its nodes
+    const boundBox bb(x, false);
+    const vector span(bb.span());
+    const direction dir =
+        span.x() >= span.y() && span.x() >= span.z() ? 0
+      : span.y() >= span.z() ? 1 : 2;
+    const label nSlabs = max(label(span[dir]/width) + 1, 1);
+    const label nPairs = pairs_.size();
+    labelList slab(nPairs);
+    labelList size(nSlabs, 0);
+    forAll(pairs_, p)
+    {
+        const labelPair& A = segments[pairs_[p].first()];
+        const labelPair& B = segments[pairs_[p].second()];
+        const scalar low = min
+        (
+            min(x[A.first()][dir], x[A.second()][dir]),
+            min(x[B.first()][dir], x[B.second()][dir])
+        );
+        slab[p] = min(label((low - bb.min()[dir])/width), nSlabs - 1);
+        ++size[slab[p]];
+    }
+
+    // Even slabs, then odd, each slab's pairs ascending (a counting sort)
+    labelList begin(nSlabs);
+    label k = 0;
+    for (label f = 0; f < 2; ++f)
+    {
+        phaseStart_[f] = k;
+        for (label s = f; s < nSlabs; s += 2)
+        {
+            begin[s] = k;
+            k += size[s];
+        }
+    }
+    phaseStart_[2] = k;
+    order_.setSize(nPairs);
+    {
+        labelList next(begin);
+        forAll(pairs_, p)
+        {
+            order_[next[slab[p]]++] = p;
+        }
+    }
+
+    // Each rank a run of whole slabs, about its share of the phase's pairs;
+    // the nodes each run moves (a node is in the pairs of one slab of a
+    // phase at most)
+    const label nProcs = Pstream::nProcs();
+    labelList owner(x.size());
+    for (label f = 0; f < 2; ++f)
+    {
+        const label n0 = phaseStart_[f];
+        const scalar n = max(phaseStart_[f + 1] - n0, label(1));
+        // rank q's run starts at the first slab whose middle is past q/nProcs
+        // of the phase's pairs
+        labelList from(nProcs + 1, -1);
+        from[nProcs] = phaseStart_[f + 1];
+        for (label s = f; s < nSlabs; s += 2)
+        {
+            const scalar middle = begin[s] - n0 + 0.5*size[s];
+            const label proc = min(label(nProcs*middle/n), nProcs - 1);
+            for (label q = 0; q <= proc; ++q)
+            {
+                if (from[q] < 0) from[q] = begin[s];
+            }
+        }
+        for (label q = nProcs - 1; q >= 0; --q)
+        {
+            if (from[q] < 0) from[q] = from[q + 1];
+        }
+        from[0] = n0;
+        const label me = Pstream::myProcNo();
+        mine_[f] = labelPair(from[me], from[me + 1]);
+
+        owner = -1;
+        labelList count(nProcs, 0);
+        for (label q = 0; q < nProcs; ++q)
+        {
+            for (label i = from[q]; i < from[q + 1]; ++i)
+            {
+                const labelPair& A = segments[pairs_[order_[i]].first()];
+                const labelPair& B = segments[pairs_[order_[i]].second()];
+                const label nodes[4] =
+                    {A.first(), A.second(), B.first(), B.second()};
+                for (const label node : nodes)
+                {
+                    if (owner[node] < 0) ++count[q];
+                    owner[node] = q;
+                }
+            }
+        }
+        phaseNodes_[f].setSize(nProcs);
+        forAll(count, q)
+        {
+            phaseNodes_[f][q].setSize(count[q]);
+            count[q] = 0;
+        }
+        forAll(owner, node)
+        {
+            if (owner[node] >= 0)
+            {
+                phaseNodes_[f][owner[node]][count[owner[node]]++] = node;
+            }
+        }
+    }
+}
+
+
+void Foam::bundleContact::exchange(pointField& x, const label f) const
+{
+    if (!Pstream::parRun() || phaseNodes_[f].size() != Pstream::nProcs())
+    {
+        return;
+    }
+    const label me = Pstream::myProcNo();
+    List<pointField> moved(Pstream::nProcs());
+    moved[me] = pointField(UIndirectList<point>(x, phaseNodes_[f][me]));
+    Pstream::gatherList(moved);
+    Pstream::scatterList(moved);
+    forAll(moved, proc)
+    {
+        if (proc != me)
+        {
+            UIndirectList<point>(x, phaseNodes_[f][proc]) = moved[proc];
+        }
+    }
 }
 
 
@@ -408,13 +552,13 @@ void Foam::bundleContact::lubricate
     // Pair by pair (Gauss-Seidel): the film's impulse (force dt) of each
     // close pair, applied before the next pair is looked at
     const scalar da = 2*R_;
-    forAll(pairs_, p)
+    auto film = [&](const label p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
         const closest c(between(x, A, B));
         const scalar g = c.d - da;
-        if (g >= range_) continue;
+        if (g >= range_) return;
 
         // relative tangential velocity of the two points over the step
         const vector va
@@ -445,6 +589,14 @@ void Foam::bundleContact::lubricate
         const vector J(-c0*dt*(inv(symmTensor::I + c0*M) & w));
         lubricationForce_ += mag(J)/dt;
         push(x, A, B, c, m, J);
+    };
+    for (label f = 0; f < 2; ++f)
+    {
+        for (label k = mine_[f].first(); k < mine_[f].second(); ++k)
+        {
+            film(order_[k]);
+        }
+        exchange(x, f);
     }
 }
 
@@ -475,23 +627,32 @@ Foam::scalar Foam::bundleContact::separate
     // at round-off would keep every pair moving
     const scalar slack = 1e-3*tolerance_*2*R_;
     scalar worst = 0;
-    forAll(pairs_, p)
+    auto correct = [&](const label p)
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
         const closest c(between(x, A, B));
         const scalar excess =
             2*R_ - c.d - allow_[p] - compliance_*impulse_[p];
-        if (excess <= slack && impulse_[p] <= 0) continue;
+        if (excess <= slack && impulse_[p] <= 0) return;
         const scalar mob =
             c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
         const scalar change = max(excess/(mob + compliance_), -impulse_[p]);
         const scalar move = mag(change)*(mob + compliance_);
-        if (move <= slack) continue;
+        if (move <= slack) return;
         worst = max(worst, move/(2*R_));
         impulse_[p] += change;
         push(x, A, B, c, m, change*c.n);
+    };
+    for (label f = 0; f < 2; ++f)
+    {
+        for (label k = mine_[f].first(); k < mine_[f].second(); ++k)
+        {
+            correct(order_[k]);
+        }
+        exchange(x, f);
     }
+    reduce(worst, maxOp<scalar>());
     return worst;
 }
 
@@ -558,7 +719,14 @@ void Foam::bundleContact::finish
             kept.append(pairs_[p]);
             left.append(min(allowed, delta));
         }
-        normalForce_ += dt_ > 0 ? impulse_[p]/dt_ : 0;
+    }
+    // (a pair's impulse is on the rank that swept it)
+    for (label f = 0; f < 2 && dt_ > 0; ++f)
+    {
+        for (label k = mine_[f].first(); k < mine_[f].second(); ++k)
+        {
+            normalForce_ += impulse_[order_[k]]/dt_;
+        }
     }
     allowedPairs_.transfer(kept);
     allowed_.transfer(left);
@@ -571,6 +739,7 @@ void Foam::bundleContact::finish
         reduce(deep_, sumOp<label>());
         reduce(overlap_, maxOp<scalar>());
         reduce(normalForce_, sumOp<scalar>());
+        reduce(lubricationForce_, sumOp<scalar>());
     }
 }
 

@@ -45,8 +45,14 @@ Description
     between bundles and never creates any: the bundles' total drag on the
     matrix is unchanged by it.
 
-    Parallel: every rank holds all bundles (bundleCloud) and takes all
-    pairs, in the same order: every rank ends with the serial positions.
+    Parallel: every rank holds all bundles (bundleCloud). The lubrication
+    and the sweeps take the pairs slab by slab across the population's
+    longest direction, slabs 2 segment lengths and the reach wide: first
+    the even slabs, then the odd ones, each slab's pairs in their sorted
+    order. Two slabs of a phase share no node, so their order does not
+    matter: each rank takes a run of a phase's slabs, and after the phase
+    the ranks exchange the nodes they moved. Every rank so ends with the
+    serial positions, to the last bit.
 
     Pairs: a uniform grid over the segments' bounding boxes (cells of half
     a segment across, the contact reach high), found once per step with a
@@ -148,6 +154,15 @@ private:
         List<labelPair> allowedPairs_;
         scalarField allowed_;
 
+        //- The pairs in the order of the lubrication and the sweeps:
+        //  phase f (even slabs, then odd) is order_[phaseStart_[f] ..
+        //  phaseStart_[f + 1]), this rank's run of it mine_[f], and the
+        //  nodes each rank's run moves phaseNodes_[f][rank]
+        labelList order_;
+        FixedList<label, 3> phaseStart_;
+        FixedList<labelPair, 2> mine_;
+        FixedList<labelListList, 2> phaseNodes_;
+
         //- Impulse of each pair this step (N s), the step (s) and the
         //  penalty's compliance over it, 1/(k dt) (m/(N s); 0 rigid)
         scalarField impulse_;
@@ -179,6 +194,18 @@ private:
             const List<symmTensor>& m,
             const vector& J
         );
+
+        //- The phases of the pairs_ at x: slabs width wide (m) across the
+        //  nodes' longest direction, and each rank's run of each phase
+        void sweepOrder
+        (
+            const pointField& x,
+            const List<labelPair>& segments,
+            const scalar width
+        );
+
+        //- After phase f: the nodes the other ranks' pairs moved
+        void exchange(pointField& x, const label f) const;
 
         //- Mobility of the point s of a segment (m/(N s))
         static symmTensor pointMobility
