@@ -291,10 +291,16 @@ void Foam::bundleContact::detect
     const point o(bb.min() - vector::one*0.5*reach);
     const grid cells{o, h, N};
 
-    // Compressed rows: the segments whose boxes touch each cell are
-    // members[count[cell] .. count[cell + 1])
-    labelList count(N.x()*N.y()*N.z() + 1, 0);
+    // Compressed rows: the segments whose boxes touch each cell, in four
+    // groups by whether the box starts in the cell's column in x and in y
+    // (bit 1, bit 2): group g of cell c is members[count[4 c + g] ..
+    // count[4 c + g + 1]), ascending
+    labelList count(4*N.x()*N.y()*N.z() + 1, 0);
     List<Vector<label>> first(n), last(n);
+    auto group = [&](const label j, const label i, const label jj)
+    {
+        return (i == first[j].x() ? 1 : 0) + (jj == first[j].y() ? 2 : 0);
+    };
     for (label j = 0; j < n; ++j)
     {
         for (direction c = 0; c < 3; ++c)
@@ -305,7 +311,10 @@ void Foam::bundleContact::detect
         cells.each
         (
             first[j], last[j],
-            [&](label, label, label, label cell) { ++count[cell + 1]; }
+            [&](label i, label jj, label, label cell)
+            {
+                ++count[4*cell + group(j, i, jj) + 1];
+            }
         );
     }
     for (label c = 1; c < count.size(); ++c)
@@ -319,14 +328,18 @@ void Foam::bundleContact::detect
         cells.each
         (
             first[j], last[j],
-            [&](label, label, label, label cell) { members[next[cell]++] = j; }
+            [&](label i, label jj, label, label cell)
+            {
+                members[next[4*cell + group(j, i, jj)]++] = j;
+            }
         );
     }
 
     // Each pair once: in the cell holding the lower corner of the overlap
-    // of their boxes, the cell max(first[a], first[b]) (index is monotone):
-    // integers, and tested first, as most members of a cell share a
-    // corner in another cell with a. Each rank the pairs of its share of
+    // of their boxes, the cell max(first[a], first[b]) (index is monotone).
+    // In a cell past a's first in x (or y) that needs b's box to start
+    // there in x (y): only those groups are looked at, most members of a
+    // cell meet a in another cell. Each rank the pairs of its share of
     // first segments
     const labelPair mine(rankShare(n));
     DynamicList<labelPair> found(4*(mine.second() - mine.first()));
@@ -338,42 +351,41 @@ void Foam::bundleContact::detect
         const label from = found.size();
         auto candidates = [&](label i, label jj, label k, label cell)
         {
-            // members in ascending order: the pairs b > a are at the end
-            for (label e = count[cell + 1] - 1; e >= count[cell]; --e)
+            const label needs =
+                (i > firstA.x() ? 1 : 0) + (jj > firstA.y() ? 2 : 0);
+            for (label g = needs; g < 4; ++g)
             {
-                const label b = members[e];
-                if (b <= a) break;
-                const Vector<label>& firstB = first[b];
-                if
-                (
-                    max(firstA.x(), firstB.x()) != i
-                 || max(firstA.y(), firstB.y()) != jj
-                 || max(firstA.z(), firstB.z()) != k
-                )
+                if ((g & needs) != needs) continue;
+
+                // members in ascending order: the pairs b > a are at the end
+                const label e0 = count[4*cell + g];
+                for (label e = count[4*cell + g + 1] - 1; e >= e0; --e)
                 {
-                    continue;
-                }
-                if
-                (
-                    lo[b].x() > hi[a].x() || lo[a].x() > hi[b].x()
-                 || lo[b].y() > hi[a].y() || lo[a].y() > hi[b].y()
-                 || lo[b].z() > hi[a].z() || lo[a].z() > hi[b].z()
-                )
-                {
-                    continue;
-                }
-                const labelPair& B = segments[b];
-                if
-                (
-                    A.first() == B.first() || A.first() == B.second()
-                 || A.second() == B.first() || A.second() == B.second()
-                )
-                {
-                    continue;               // neighbours in a chain
-                }
-                if (sqr(between(x, A, B).d) < reach2)
-                {
-                    found.append(labelPair(a, b));
+                    const label b = members[e];
+                    if (b <= a) break;
+                    if (max(firstA.z(), first[b].z()) != k) continue;
+                    if
+                    (
+                        lo[b].x() > hi[a].x() || lo[a].x() > hi[b].x()
+                     || lo[b].y() > hi[a].y() || lo[a].y() > hi[b].y()
+                     || lo[b].z() > hi[a].z() || lo[a].z() > hi[b].z()
+                    )
+                    {
+                        continue;
+                    }
+                    const labelPair& B = segments[b];
+                    if
+                    (
+                        A.first() == B.first() || A.first() == B.second()
+                     || A.second() == B.first() || A.second() == B.second()
+                    )
+                    {
+                        continue;               // neighbours in a chain
+                    }
+                    if (sqr(between(x, A, B).d) < reach2)
+                    {
+                        found.append(labelPair(a, b));
+                    }
                 }
             }
         };
