@@ -309,29 +309,12 @@ Foam::bundleCloud::cellFits Foam::bundleCloud::fitCells() const
     fits.g.setSize(fits.C.size(), Zero);
     fits.fitted.setSize(fits.C.size(), false);
 
-    // The centres within 2 cellReach_ of each, nearest first (the nodes'
-    // walks look at them in that order and stop where none can be closer)
+    // The centres within 2 cellReach_ of each (the nodes' walks)
     fits.around.setSize(fits.C.size());
-    fits.around2.setSize(fits.C.size());
     autoPtr<indexedOctree<treeDataPoint>> search(tree(fits.C));
     forAll(fits.C, m)
     {
-        labelList found(search().findSphere(fits.C[m], sqr(2*cellReach_)));
-        scalarList d2(found.size());
-        forAll(found, k)
-        {
-            d2[k] = magSqr(fits.C[found[k]] - fits.C[m]);
-        }
-        const labelList order(sortedOrder(d2));
-        labelList& near = fits.around[m];
-        scalarList& near2 = fits.around2[m];
-        near.setSize(found.size());
-        near2.setSize(found.size());
-        forAll(order, k)
-        {
-            near[k] = found[order[k]];
-            near2[k] = d2[order[k]];
-        }
+        fits.around[m] = search().findSphere(fits.C[m], sqr(2*cellReach_));
     }
     return fits;
 }
@@ -346,7 +329,6 @@ void Foam::bundleCloud::walk
 {
     const pointField& centres = fits.C;
     const labelListList& around = fits.around;
-    const List<scalarList>& around2 = fits.around2;
     autoPtr<indexedOctree<treeDataPoint>> search;
     if (last_.size() != q.size())
     {
@@ -358,9 +340,7 @@ void Foam::bundleCloud::walk
     // the mesh is within cellReach_ of its cell's centre, so where the walk
     // ends that close, the nearest is within 2 cellReach_ of it, among
     // those around, and the walk found it; otherwise (a first step, a point
-    // out of the mesh) the octree finds it. A centre closer to the point
-    // than the walk's centre is within twice the point's distance of it:
-    // a scan of the centres around, nearest first, stops beyond that.
+    // out of the mesh) the octree finds it.
     nearest.setSize(q.size());
     const scalar reach2 = sqr(cellReach_);
     forAll(q, j)
@@ -370,13 +350,8 @@ void Foam::bundleCloud::walk
         for (label at = best; at >= 0; )
         {
             const label from = at;
-            const scalar beyond = 4*d2;
-            const labelList& near = around[from];
-            const scalarList& near2 = around2[from];
-            forAll(near, k)
+            for (const label c : around[from])
             {
-                if (near2[k] > beyond) break;
-                const label c = near[k];
                 const scalar e = magSqr(centres[c] - q[j]);
                 if (e < d2)
                 {

@@ -245,10 +245,8 @@ class bundleCloud
             tensorField g;
             boolList fitted;
 
-            //- The centres within 2 cellReach_ of each, nearest first, and
-            //  their squared distances (m^2)
+            //- The centres within 2 cellReach_ of each
             labelListList around;
-            List<scalarList> around2;
         };
 
         //- The centres of all ranks and those around each, nothing fitted
