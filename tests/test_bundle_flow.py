@@ -104,6 +104,38 @@ def test_straight_bundle_in_simple_shear(tmp_path):
     assert max(errors) < 1.0
 
 
+def test_bundle_in_the_air_takes_the_flow_beyond_its_reach(tmp_path):
+    """The same bundle in the same shear 35 mm beyond the stack's end (x = 185 mm, the stack
+    ends at 150 mm): no SMC within 30 mm of the centres its nodes are nearest to, whose fits
+    widen their radius (7.5, 15, 30 mm) and then take every cell in 60 mm; the fit of a linear
+    field is exact from any cells, so the bundle still follows cot(phi) = cot(phi0) +
+    gamma_dot t within 1 deg. (The fits are made only at the centres nodes are nearest to: one
+    missing there leaves the bundle at rest.)"""
+    rate, phi0, l = 1.0, np.radians(80.0), 0.5e-3
+    p = np.array([np.cos(phi0), 0.0, np.sin(phi0)])
+    centre = np.array([0.185, 0.025, 2.25e-3])
+    nodes = centre + np.outer(np.arange(5) - 2.0, l * p)
+    d = flow_case(tmp_path / "air", lambda c: np.column_stack(
+        [rate * c[:, 2], 0 * c[:, 0], 0 * c[:, 0]]), nodes, np.array([0, 5]),
+        dt=0.02, end=3.0, write=0.2)
+    alpha = (d / "0" / "alpha.smc").read_text()
+    centres, _ = Mesh.from_case(load_case(CASE)).cells()
+    values = np.array(alpha.split("(", 1)[1].split(")", 1)[0].split(), dtype=float)
+    near = np.linalg.norm((centres - centre)[:, [0, 2]], axis=1) < 30e-3 + 2 * l
+    assert values.size == len(centres) and values[near].max() < 1e-6   # air all around
+    errors = []
+    for t, x in written(d):
+        seg = np.diff(x, axis=0)
+        phi = np.arctan2(seg[:, 2], seg[:, 0])
+        exact = np.arctan2(1.0, 1.0 / np.tan(phi0) + rate * t)
+        errors.append(np.degrees(np.abs(phi - exact)).max())
+    print(f"\nshear in the air: {len(errors)} write times, max angle error {max(errors):.2e} deg, "
+          f"angle {np.degrees(exact):.1f} deg at the end")
+    assert len(errors) >= 14
+    assert np.degrees(phi0 - exact) > 50                  # it turned a long way
+    assert max(errors) < 1.0
+
+
 @pytest.fixture(scope="module")
 def elongation(tmp_path_factory):
     """A planar-isotropic population (569 bundles of 4 segments) in u = (eps x, 0, -eps z)."""
