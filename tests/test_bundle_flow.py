@@ -80,28 +80,34 @@ def written(d: Path) -> list[tuple[float, np.ndarray]]:
     return out
 
 
+SHEAR_RATE, PHI0, LINK = 1.0, np.radians(80.0), 0.5e-3
+
+
+def bundle_in_shear(d: Path, centre: np.ndarray, end: float) -> tuple[np.ndarray, np.ndarray]:
+    """A straight 4-segment bundle at PHI0 in the x-z plane around centre, in v_x = SHEAR_RATE z
+    to t = end: per write time its exact angle cot(phi) = cot(phi0) + gamma_dot t (rad) and the
+    largest angle error of its segments (deg); every segment keeps its length."""
+    p = np.array([np.cos(PHI0), 0.0, np.sin(PHI0)])
+    nodes = centre + np.outer(np.arange(5) - 2.0, LINK * p)
+    flow_case(d, lambda c: np.column_stack([SHEAR_RATE * c[:, 2], 0 * c[:, 0], 0 * c[:, 0]]),
+              nodes, np.array([0, 5]), dt=0.02, end=end, write=0.2)
+    exact, errors = [], []
+    for t, x in written(d):
+        seg = np.diff(x, axis=0)
+        assert np.linalg.norm(seg, axis=1) == pytest.approx(LINK, rel=1e-6)
+        exact.append(np.arctan2(1.0, 1.0 / np.tan(PHI0) + SHEAR_RATE * t))
+        errors.append(np.degrees(np.abs(np.arctan2(seg[:, 2], seg[:, 0]) - exact[-1])).max())
+    return np.array(exact), np.array(errors)
+
+
 def test_straight_bundle_in_simple_shear(tmp_path):
     """v_x = gamma_dot z: a 4-segment bundle at phi0 = 80 deg in the x-z plane; its angle stays
     within 1 deg of cot(phi) = cot(phi0) + gamma_dot t until it falls below 10 deg."""
-    rate, phi0, l = 1.0, np.radians(80.0), 0.5e-3
-    p = np.array([np.cos(phi0), 0.0, np.sin(phi0)])
-    centre = np.array([0.05, 0.025, 2.25e-3])
-    nodes = centre + np.outer(np.arange(5) - 2.0, l * p)
-    d = flow_case(tmp_path / "shear", lambda c: np.column_stack(
-        [rate * c[:, 2], 0 * c[:, 0], 0 * c[:, 0]]), nodes, np.array([0, 5]),
-        dt=0.02, end=6.0, write=0.2)
-    errors = []
-    for t, x in written(d):
-        seg = np.diff(x, axis=0)
-        phi = np.arctan2(seg[:, 2], seg[:, 0])
-        exact = np.arctan2(1.0, 1.0 / np.tan(phi0) + rate * t)
-        if np.degrees(exact) < 10.0:
-            break
-        assert np.linalg.norm(seg, axis=1) == pytest.approx(l, rel=1e-6)
-        errors.append(np.degrees(np.abs(phi - exact)).max())
-    print(f"\nshear: {len(errors)} write times, max angle error {max(errors):.2e} deg")
+    exact, errors = bundle_in_shear(tmp_path / "shear", np.array([0.05, 0.025, 2.25e-3]), 6.0)
+    errors = errors[np.degrees(exact) >= 10.0]
+    print(f"\nshear: {len(errors)} write times, max angle error {errors.max():.2e} deg")
     assert len(errors) >= 25
-    assert max(errors) < 1.0
+    assert errors.max() < 1.0
 
 
 def test_bundle_in_the_air_takes_the_flow_beyond_its_reach(tmp_path):
@@ -111,29 +117,19 @@ def test_bundle_in_the_air_takes_the_flow_beyond_its_reach(tmp_path):
     field is exact from any cells, so the bundle still follows cot(phi) = cot(phi0) +
     gamma_dot t within 1 deg. (The fits are made only at the centres nodes are nearest to: one
     missing there leaves the bundle at rest.)"""
-    rate, phi0, l = 1.0, np.radians(80.0), 0.5e-3
-    p = np.array([np.cos(phi0), 0.0, np.sin(phi0)])
     centre = np.array([0.185, 0.025, 2.25e-3])
-    nodes = centre + np.outer(np.arange(5) - 2.0, l * p)
-    d = flow_case(tmp_path / "air", lambda c: np.column_stack(
-        [rate * c[:, 2], 0 * c[:, 0], 0 * c[:, 0]]), nodes, np.array([0, 5]),
-        dt=0.02, end=3.0, write=0.2)
+    d = tmp_path / "air"
+    exact, errors = bundle_in_shear(d, centre, 3.0)
     alpha = (d / "0" / "alpha.smc").read_text()
     centres, _ = Mesh.from_case(load_case(CASE)).cells()
     values = np.array(alpha.split("(", 1)[1].split(")", 1)[0].split(), dtype=float)
-    near = np.linalg.norm((centres - centre)[:, [0, 2]], axis=1) < 30e-3 + 2 * l
+    near = np.linalg.norm((centres - centre)[:, [0, 2]], axis=1) < 30e-3 + 2 * LINK
     assert values.size == len(centres) and values[near].max() < 1e-6   # air all around
-    errors = []
-    for t, x in written(d):
-        seg = np.diff(x, axis=0)
-        phi = np.arctan2(seg[:, 2], seg[:, 0])
-        exact = np.arctan2(1.0, 1.0 / np.tan(phi0) + rate * t)
-        errors.append(np.degrees(np.abs(phi - exact)).max())
-    print(f"\nshear in the air: {len(errors)} write times, max angle error {max(errors):.2e} deg, "
-          f"angle {np.degrees(exact):.1f} deg at the end")
+    print(f"\nshear in the air: {len(errors)} write times, max angle error {errors.max():.2e} "
+          f"deg, angle {np.degrees(exact[-1]):.1f} deg at the end")
     assert len(errors) >= 14
-    assert np.degrees(phi0 - exact) > 50                  # it turned a long way
-    assert max(errors) < 1.0
+    assert np.degrees(PHI0 - exact[-1]) > 50              # it turned a long way
+    assert errors.max() < 1.0
 
 
 @pytest.fixture(scope="module")
