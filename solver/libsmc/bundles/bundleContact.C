@@ -340,8 +340,20 @@ void Foam::bundleContact::detect
     // In a cell past a's first in x (or y) that needs b's box to start
     // there in x (y): only those groups are looked at, most members of a
     // cell meet a in another cell. Each rank the pairs of its share of
-    // first segments
-    const labelPair mine(rankShare(n));
+    // first segments, by the members of their cells (what the scan visits)
+    scalarList visits(n, Zero);
+    for (label j = 0; j < n; ++j)
+    {
+        cells.each
+        (
+            first[j], last[j],
+            [&](label, label, label, label cell)
+            {
+                visits[j] += count[4*cell + 4] - count[4*cell];
+            }
+        );
+    }
+    const labelPair mine(rankShare(visits));
     DynamicList<labelPair> found(4*(mine.second() - mine.first()));
     const scalar reach2 = sqr(reach);
     for (label a = mine.first(); a < mine.second(); ++a)
