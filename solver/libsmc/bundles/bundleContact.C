@@ -476,33 +476,28 @@ void Foam::bundleContact::sweepOrder
         }
     }
 
-    // Each rank a run of whole slabs, about its share of the phase's pairs;
-    // the nodes each run moves (a node is in the pairs of one slab of a
-    // phase at most)
+    // Each rank a run of whole slabs, about its share of the phase's pairs
+    // (rankShare of the slabs' sizes); the nodes each run moves (a node is
+    // in the pairs of one slab of a phase at most)
     const label nProcs = Pstream::nProcs();
     labelList owner(x.size());
     for (label f = 0; f < 2; ++f)
     {
-        const label n0 = phaseStart_[f];
-        const scalar n = max(phaseStart_[f + 1] - n0, label(1));
-        // rank q's run starts at the first slab whose middle is past q/nProcs
-        // of the phase's pairs
-        labelList from(nProcs + 1, -1);
-        from[nProcs] = phaseStart_[f + 1];
-        for (label s = f; s < nSlabs; s += 2)
+        scalarList pairsOf((nSlabs - f + 1)/2);
+        forAll(pairsOf, i)
         {
-            const scalar middle = begin[s] - n0 + 0.5*size[s];
-            const label proc = min(label(nProcs*middle/n), nProcs - 1);
-            for (label q = 0; q <= proc; ++q)
-            {
-                if (from[q] < 0) from[q] = begin[s];
-            }
+            pairsOf[i] = size[f + 2*i];
         }
-        for (label q = nProcs - 1; q >= 0; --q)
+        // where the phase's slab i starts in order_ (its end past the last)
+        auto at = [&](const label i)
         {
-            if (from[q] < 0) from[q] = from[q + 1];
+            return i < pairsOf.size() ? begin[f + 2*i] : phaseStart_[f + 1];
+        };
+        labelList from(nProcs + 1, phaseStart_[f + 1]);
+        for (label q = 0; q < nProcs; ++q)
+        {
+            from[q] = at(rankShare(pairsOf, q).first());
         }
-        from[0] = n0;
         const label me = Pstream::myProcNo();
         mine_[f] = labelPair(from[me], from[me + 1]);
 
