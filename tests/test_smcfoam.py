@@ -395,3 +395,107 @@ def test_through_gap_profile_of_the_navier_slip_squeeze(tmp_path):
           f"{exact.max() - exact.min():.3f}")
     assert worst < 0.03
     assert worst_mean < 0.01
+
+
+def friction_lubrication(case, h, hdot, x, eta_shear):
+    """Physics notes 6.3 without the plug-flow assumption: lubrication flow across the gap
+    with shear viscosity eta_shear and the power-law friction at the molds. At each x the
+    mean speed is u = |hdot| x/h and the profile u_s + 1.5 (u - u_s)(1 - 4 zeta^2), so the
+    wall shear 6 eta_shear (u - u_s)/h balances the friction lambda v0^(1-m) u_s^m (solved
+    for u_s); the mold pressure is the integral of the wall shear 2 tau/h from the front
+    X = X0 h0/h. Returns the friction part of the mold pressure at x (Pa) and of the force
+    (N); eta_shear -> inf gives friction_exact's plug flow."""
+    from scipy.optimize import brentq
+
+    g, fr = case.geometry, case.material.friction
+    lam, m, v0 = fr.lambda_, fr.m, fr.v0
+    X = g.stack_length * g.stack_height / h
+    xs = np.linspace(0, X, 401)
+    k = 6 * eta_shear / h
+
+    def tau(xi):
+        u = abs(hdot) * xi / h
+        if u == 0:
+            return 0.0
+        us = brentq(lambda s: lam * v0 ** (1 - m) * s ** m - k * (u - s), 0, u)
+        return k * (u - us)
+
+    grad = np.array([2 * tau(xi) / h for xi in xs])
+    # p(x) = int_x^X grad: cumulative trapezoid from the front
+    cum = np.concatenate([[0], np.cumsum((grad[1:] + grad[:-1]) / 2 * np.diff(xs))])
+    p_of = cum[-1] - cum
+    F = g.tool_width * np.trapezoid(p_of, xs)
+    return np.interp(x, xs, p_of), F
+
+
+def test_friction_holds_the_whole_wall_traction_with_the_fiber_stress(tmp_path):
+    """Physics notes 6.3 with the card's fiber stress (eta2/eta ~ 2490) and fibers aligned
+    along the flow (A = diag(0.95, 0.05, 0), IBOF A_xzxz = 2.7e-4): the friction law holds
+    for the SMC's whole traction on the mold, viscous and fiber stress. The mold pressure is
+    then the friction profile of lubrication flow with the shear viscosity
+    eta + eta2 A_xzxz (the plug flow of 6.3 within 3 %; friction_lubrication) plus the
+    uniform (4 eta + eta2 (A_xxxx - 2 A_xxzz + A_zzzz)) |hdot|/h of the elongation: within
+    2 % of its peak, the force within 2 %. Friction balanced against the viscous traction
+    alone leaves the fiber stress's wall shear on top, 1 + eta2 A_xzxz/eta = 1.68 times the
+    friction's gradient (+17 % of the peak, +12 % in force)."""
+    from foamsmc.orientation import closures
+
+    table = tmp_path / "aligned.csv"
+    table.write_text("x,y,z,A11,A22,A33,A12,A23,A13\n0,0,0,0.95,0.05,0,0,0,0\n")
+    lam = 3e7                              # Pa s/m (m = 0.6): friction ~ the fiber stress
+    case = tiny(f"material.friction.lambda={lam} Pa s/m",
+                f"fibers.initial_orientation={table}")
+    d = build_case(case, tmp_path / "aligned")
+    run_case(d, progress=False)
+    p = press(d)
+    eta_ = eta(case)
+    eta2 = case.material.fibers.eta2_ratio * eta_
+    x = np.array([s.x for s in case.geometry.sensors.values()])
+    worst_p = worst_F = plug = 0.0
+    for i in np.flatnonzero(p["t"] > 10e-3):           # after the start from rest
+        A4 = closures.ibof(np.diag([p["Axx"][i], p["Ayy"][i], 0.0]))
+        elongation = (4 * eta_ + eta2 * (A4[0, 0, 0, 0] - 2 * A4[0, 0, 2, 2] + A4[2, 2, 2, 2]))
+        uniform = elongation * abs(p["hdot"][i]) / p["h"][i]
+        pe, Fe = friction_lubrication(case, p["h"][i], p["hdot"][i], x,
+                                      eta_ + eta2 * A4[0, 2, 0, 2])
+        X = case.geometry.stack_length * case.geometry.stack_height / p["h"][i]
+        pe, Fe = pe + uniform, Fe + case.geometry.tool_width * uniform * X
+        sim = np.array([p[f"p_{n}"][i] for n in case.geometry.sensors])
+        worst_p = max(worst_p, np.abs(sim - pe).max() / pe[0])
+        worst_F = max(worst_F, abs(p["F"][i] / Fe - 1))
+        pp, _ = friction_exact(case, p["h"][i], p["hdot"][i], x)
+        plug = max(plug, abs((pp[0] - 4 * eta_ * abs(p["hdot"][i]) / p["h"][i] + uniform)
+                             / pe[0] - 1))
+    A4 = closures.ibof(np.diag([0.95, 0.05, 0.0]))
+    ratio = 1 + eta2 * A4[0, 2, 0, 2] / eta_
+    print(f"\n6.3 with aligned fibers (wall shear {ratio:.2f} x the viscous; plug flow within "
+          f"{plug:.1e}): profile error {worst_p:.2e} of p(0), force error {worst_F:.2e}")
+    assert ratio > 1.5                     # the fiber stress's wall shear is not small
+    assert plug < 0.03
+    assert worst_p < 0.02
+    assert worst_F < 0.02
+
+
+def test_fiber_stress_is_weighted_once_by_the_smc_fraction(tmp_path):
+    """The frictionless squeeze with the card's fibers: the fiber stress is the SMC's
+    eta2 A4:D times the SMC fraction, eta2 = eta2Ratio times the SMC's own viscosity, so a
+    cell of the flow front at alpha carries alpha times the fiber stress of the full cells
+    behind it (the same planar elongation; within 25 %: the front cell's Gauss gradient
+    sees the air beyond, 16 % here). The alpha-weighted mixture viscosity in eta2 would
+    weight it twice, alpha^2."""
+    from foamsmc.foam.fields import read_cells
+
+    d = build_case(tiny(*FRICTIONLESS), tmp_path / "front")
+    run_case(d, progress=False)
+    cells = read_cells(d, ("fiberStress", "alpha.smc"))
+    sxx, alpha = cells.fields["fiberStress"][:, 0, 0], cells.fields["alpha.smc"]
+    x = cells.centroids[:, 0]
+    full = (alpha > 0.999) & (x < 0.1)
+    ref = np.median(sxx[full])
+    front = (alpha > 0.2) & (alpha < 0.8)
+    ratio = sxx[front] / ref / alpha[front]
+    print(f"\nfiber stress at the front: sigma_xx/(alpha sigma_xx of the full cells) "
+          f"{ratio.min():.3f} .. {ratio.max():.3f} at alpha {alpha[front].min():.3f} .. "
+          f"{alpha[front].max():.3f} (full cells within {sxx[full].std() / ref:.1e})")
+    assert front.any() and ref > 0
+    assert np.all(np.abs(ratio - 1) < 0.25)

@@ -63,6 +63,49 @@ def test_full_mold_compaction_follows_the_eos(tmp_path):
     assert mass < 1e-3
 
 
+def test_viscosity_of_a_compacting_charge_takes_the_deviatoric_rate(tmp_path):
+    """The full mold compacting at 1 mm/s, the card's shear-thinning paste (n = 0.385),
+    isothermal (alpha1 = 0): nothing flows along the gap, D = diag(0, 0, du_z/dz), and every
+    cell's viscosity (clear of the vent; outer iterations converged to 1e-8 in force) is the
+    card's at the equivalent shear rate sqrt(2 D':D') = sqrt(4/3) |du_z/dz| (physics notes
+    1.1), to 1e-6, du_z/dz the cell's Gauss gradient of the written U (u_z = hdot z/h within
+    3e-6). sqrt(2 D:D) = sqrt(2) |du_z/dz| would give a viscosity 8 % lower at this rate."""
+    from foamsmc.foam.fields import read_cells
+
+    d = tmp_path / "full_shear_thinning"
+    case = load_case(CASE, ["material.viscosity.alpha1=0", "material.fibers.volume_fraction=1e-9",
+                            "geometry.stack_length=200 mm", "numerics.foam.vent_open_to_end=0",
+                            "output.max_time=25 ms", "numerics.foam.force_tolerance=1e-8",
+                            "numerics.foam.outer_correctors=200"])
+    build_case(case, d)
+    run_case(d, progress=False)
+    p = read_press_dat(d / "postProcessing" / "press.dat")
+    visc, foam = case.material.viscosity, case.numerics.foam
+    assert visc.n < 0.5
+    cells = read_cells(d, ("mu", "T", "U"))
+    assert cells.time == pytest.approx(p["t"][-1])
+    nz, nx = foam.cells_z, foam.cells_x
+    # blockMesh's order: x fastest, then z
+    x, z = (cells.centroids[:, k].reshape(nz, nx) for k in (0, 2))
+    assert np.all(np.diff(x, axis=1) > 0) and np.all(np.diff(z, axis=0) > 0)
+    mu, T = (cells.fields[n].reshape(nz, nx) for n in ("mu", "T"))
+    uz = cells.fields["U"][:, 2].reshape(nz, nx)
+    # Gauss gradient on the uniform column: face values, the molds' 0 and hdot at the ends
+    faces = np.vstack([np.zeros(nx), (uz[1:] + uz[:-1]) / 2, np.full(nx, p["hdot"][-1])])
+    rate = np.abs(np.diff(faces, axis=0)) / (p["h"][-1] / nz)
+    exact = visc(np.sqrt(4 / 3) * rate, T)
+    total = visc(np.sqrt(2) * rate, T)
+    far = x < 0.75 * case.geometry.tool_length    # the vent lets the air by along x
+    err = np.abs(mu / exact - 1)[far].max()
+    kinematic = np.abs(rate * p["h"][-1] / abs(p["hdot"][-1]) - 1)[far].max()
+    print(f"\nviscosity of the compacting charge at t = {cells.time} s: within {err:.1e} of the "
+          f"card at sqrt(2 D':D') (the rate within {kinematic:.1e} of |hdot|/h); sqrt(2 D:D) "
+          f"would give {np.mean(total / exact) - 1:+.3f}")
+    assert kinematic < 1e-4
+    assert np.mean(exact / total) - 1 > 0.02               # the two rates are told apart
+    assert err < 1e-6
+
+
 def compacting_squeeze(case, t_out: np.ndarray) -> np.ndarray:
     """Press force (N) of the uniformly compacting frictionless strip (module docstring), with
     the fiber stress if the card has one: sigma_xx = -p + V_xxxx D_xx + V_xxzz D_zz = 0 and
@@ -184,3 +227,29 @@ def test_force_control_of_a_compacting_charge_with_the_secant_sensitivity(tmp_pa
           f"(1D {oned.series('hdot')[-1] * 1e3:.4f})")
     assert errF < 0.015
     assert errh < 0.05 * closing
+
+
+def test_a_compacting_charge_stays_full(tmp_path):
+    """The compacting strip with the card's friction: where the conserved SMC mass of a full
+    cell falls below its EOS density rho1(p) (the pressure equation's mismatch when the outer
+    iterations stop), the density takes the difference and the cell stays full; sharing that
+    mass as alpha1 < 1 would put incompressible air inside the charge. At the end every cell
+    behind the front region is full to round-off, and the log reports the cells so kept (on
+    this strip some in most steps)."""
+    from foamsmc.foam.fields import read_cells
+
+    d = tmp_path / "full"
+    case, p = run(d)
+    cells = read_cells(d, ("alpha.smc",))
+    assert cells.time == pytest.approx(p["t"][-1])
+    dx = case.geometry.tool_length / case.numerics.foam.cells_x
+    behind = cells.centroids[:, 0] < p["X"][-1] - 3 * dx
+    alpha = cells.fields["alpha.smc"][behind]
+    kept = [int(line.split()[-5]) for line in (d / "log.smcFoam").read_text().splitlines()
+            if line.endswith("full cells kept full")]
+    print(f"\ncompacting charge: alpha behind the front >= {alpha.min():.12f} in {behind.sum()} "
+          f"cells; full cells kept full in {sum(k > 0 for k in kept)} of {len(kept)} steps "
+          f"(at most {max(kept)})")
+    assert len(kept) == len(p["t"])
+    assert max(kept) > 0                       # the correction acted
+    assert alpha.min() >= 1 - 1e-9

@@ -172,8 +172,10 @@ class Foam(Strict):
     write_interval: Q("time", gt=0) = 0.1
     processors: int = pydantic.Field(default=1, ge=1)
     vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)
-    # the run ends when less of the vent is open (the tool is full); 0: never
-    vent_open_to_end: float = pydantic.Field(default=0.5, ge=0, lt=1)
+    # the run ends when less of the vent is open (the tool is full); 0: never, the hold after
+    # filling (the default with compaction: the compressible SMC carries the force); 0.5
+    # without (the incompressible SMC cannot be squeezed once the vent is shut)
+    vent_open_to_end: Optional[float] = pydantic.Field(default=None, ge=0, lt=1)
     air_viscosity: Q("kinematic viscosity", gt=0) = 1e-3
 
     @pydantic.model_validator(mode="after")
@@ -181,6 +183,13 @@ class Foam(Strict):
         if self.delta_t > self.max_delta_t:
             raise ValueError(f"delta_t ({self.delta_t:g} s) exceeds max_delta_t "
                              f"({self.max_delta_t:g} s)")
+        if self.vent_open_to_end is None:
+            # resolved once here (the model is frozen)
+            object.__setattr__(self, "vent_open_to_end", 0.0 if self.compaction else 0.5)
+        elif self.vent_open_to_end == 0 and not self.compaction:
+            raise ValueError("vent_open_to_end 0 (the hold after the tool fills) needs "
+                             "compaction: true: an incompressible SMC cannot be squeezed once "
+                             "the vent is shut (give vent_open_to_end > 0, e.g. 0.5)")
         if not 1 <= self.vent_cells <= self.cells_z - 1:
             raise ValueError(f"vent_fraction {self.vent_fraction:g} of cells_z {self.cells_z} "
                              f"gives {self.vent_cells} vent cells: the vent and the end wall "

@@ -60,12 +60,12 @@
     if (orientation.fiberStress())
     {
         const volScalarField smc(min(max(alpha1, scalar(0)), scalar(1)));
-        sigmaF = smc*orientation.anisotropicStress(A, tgradU(), mu);
+        sigmaF = smc*orientation.anisotropicStress(A, tgradU(), muSmc);
 
         const volSymmTensorField etaS
         (
             "etaS",
-            orientation.stabilisation()*orientation.eta2Ratio()*smc*mu
+            orientation.stabilisation()*orientation.eta2Ratio()*smc*muSmc
            *(A + orientation.stabilisationIsotropic()*symmTensor::I)
         );
         UEqn +=

@@ -186,6 +186,22 @@ volScalarField mu
 // called mu and would take the name in the registry)
 mu = mixture.mu();
 
+// The SMC's own viscosity eta (not alpha-weighted): the fiber stress
+// eta2 A4:D with eta2 = eta2Ratio eta is weighted once by the SMC fraction
+// (UEqn.H), the mixture's mu would weight it twice
+volScalarField muSmc
+(
+    IOobject
+    (
+        "muSmc",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    rho10*mixture.nuModel1().nu()
+);
+
 // Mass flux
 surfaceScalarField rhoPhi
 (

@@ -32,6 +32,9 @@ scalar h = gMax(mesh.points().component(vector::Z)());
 }
 scalar hdot = 0;
 
+// The gap at the start of the time step (moveMold.H, squeezeMesh.H)
+scalar hStart = h;
+
 // Sensors: the bottom-mold faces nearest each sensor's x (a column of faces
 // in a 3D strip, their average is the sensor's value). The mesh moves in z
 // only, so the faces are found once.

@@ -180,7 +180,7 @@
         {
             const volScalarField smc(min(max(alpha1, scalar(0)), scalar(1)));
             pEOS -=
-                smc*orientation.eta2Ratio()*mu
+                smc*orientation.eta2Ratio()*muSmc
                *(A && symm(fvc::grad(U)))/3;
         }
         compaction.correct(pEOS, rho1, psi1);

@@ -124,6 +124,23 @@ public:
             return F_;
         }
 
+        //- Has the force stayed within the tolerance over the window?
+        bool forceConverged() const
+        {
+            return
+                forceTolerance_ > 0
+             && mesh_.time().timeIndex() == timeIndex_
+             && nSmall_ >= forceWindow_;
+        }
+
+        //- The problem changed (a new trial speed): the force must
+        //  converge anew
+        void restartForceWindow()
+        {
+            nSmall_ = 0;
+            nF_ = 0;
+        }
+
         //- Relative force change of the last outer iteration
         scalar forceChange() const
         {
@@ -143,11 +160,7 @@ public:
                 return false;
             }
 
-            const bool forceConverged =
-                mesh_.time().timeIndex() == timeIndex_
-             && nSmall_ >= forceWindow_;
-
-            if (!forceConverged)
+            if (!forceConverged())
             {
                 return false;
             }

@@ -222,6 +222,8 @@ int main(int argc, char *argv[])
             );
             Info<< "PIMPLE: force " << pimple.force() << " N, change "
                 << pimple.forceChange() << endl;
+
+            #include "pressConstraint.H"
         }
 
         #include "smcMassEqn.H"

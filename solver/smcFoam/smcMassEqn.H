@@ -13,8 +13,14 @@
 // this rho1 (its old-time value) and sets rho1(p) again; sums over the cells
 // telescope, so the mass changes by what leaves through the vent
 // (pressForce.H) to round-off.
+//
+// A cell the phase fraction left full stays full: sharing its mass as
+// alpha1 < 1 would put incompressible air inside the charge.
 if (smcMassCorrection && !compaction.incompressible())
 {
+    // alpha1 of a full cell after the bounded (MULES) transport
+    const scalar fullTolerance = 1e-6;
+
     const surfaceScalarField massPhi(alphaPhiStep*fvc::interpolate(rho1));
 
     scalarField m
@@ -32,9 +38,18 @@ if (smcMassCorrection && !compaction.incompressible())
     scalarField& a = alpha1.primitiveFieldRef();
     scalarField& r = rho1.primitiveFieldRef();
     scalar dAlpha = 0, dRho = 0, lost = 0;
+    label nKeptFull = 0;
     forAll(m, celli)
     {
-        const scalar a1 = min(max(m[celli]/r[celli], scalar(0)), scalar(1));
+        scalar a1 = min(max(m[celli]/r[celli], scalar(0)), scalar(1));
+
+        // A full cell stays full (no air made inside a compacting charge):
+        // where its mass is below rho1(p), the density takes the difference
+        if (a[celli] >= 1 - fullTolerance && a1 < 1)
+        {
+            a1 = 1;
+            ++nKeptFull;
+        }
         dAlpha = max(dAlpha, mag(a1 - a[celli]));
         if (a1 > 1e-6)
         {
@@ -54,5 +69,7 @@ if (smcMassCorrection && !compaction.incompressible())
     Info<< "SMC mass: alpha1 changed by at most " << returnReduce(dAlpha, maxOp<scalar>())
         << ", rho1 off rho1(p) by at most " << returnReduce(dRho, maxOp<scalar>())
         << ", " << press.widthScale()*returnReduce(lost, sumOp<scalar>())
-        << " kg left in emptied cells" << endl;
+        << " kg left in emptied cells, "
+        << returnReduce(nKeptFull, sumOp<label>())
+        << " full cells kept full" << endl;
 }

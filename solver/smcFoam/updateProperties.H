@@ -7,6 +7,7 @@
     );
 
     mu = mixture.mu();
+    muSmc = rho10*mixture.nuModel1().nu();
 
     // Viscosity on the boundary faces: by default that of the wall cell
     // (wallViscosity cell), not the one of the face temperature. With a hot
@@ -17,12 +18,15 @@
     // force. wallViscosity face keeps the face values.
     if (wallViscosityFromCell)
     {
-        volScalarField::Boundary& mubf = mu.boundaryFieldRef();
-        forAll(mubf, patchi)
+        for (volScalarField* f : {&mu, &muSmc})
         {
-            if (!mubf[patchi].coupled())
+            volScalarField::Boundary& bf = f->boundaryFieldRef();
+            forAll(bf, patchi)
             {
-                mubf[patchi] == mubf[patchi].patchInternalField();
+                if (!bf[patchi].coupled())
+                {
+                    bf[patchi] == bf[patchi].patchInternalField();
+                }
             }
         }
     }

@@ -62,6 +62,10 @@ void Foam::pressController::readParameters()
     Ti_ = dict.lookupOrDefault<scalar>("Ti", 0.05);
     endAfterSwitch_ = dict.lookupOrDefault<scalar>("endAfterSwitch", 0);
     switchTolerance_ = dict.lookupOrDefault<scalar>("switchTolerance", 1e-3);
+    forceConstraint_ = dict.lookupOrDefault<bool>("forceConstraint", true);
+    constraintTolerance_ =
+        dict.lookupOrDefault<scalar>("constraintTolerance", 2e-3);
+    maxTrials_ = dict.lookupOrDefault<label>("maxTrials", 6);
 
     // The same checks as foamsmc/config/case.py (Press)
     if (profile_.empty())
@@ -92,11 +96,13 @@ void Foam::pressController::readParameters()
         widthScale_ <= 0 || maxForce_ <= 0 || controlPeriod_ <= 0
      || Ti_ <= 0 || Kp_ < 0 || endAfterSwitch_ < 0
      || switchTolerance_ < 0 || switchTolerance_ >= 1
+     || constraintTolerance_ <= 0 || maxTrials_ < 1
     )
     {
         FatalIOErrorInFunction(dict)
             << "need widthScale > 0, maxForce > 0, controlPeriod > 0, Ti > 0,"
-            << " Kp >= 0, endAfterSwitch >= 0, 0 <= switchTolerance < 1"
+            << " Kp >= 0, endAfterSwitch >= 0, 0 <= switchTolerance < 1,"
+            << " constraintTolerance > 0, maxTrials >= 1"
             << exit(FatalIOError);
     }
 
@@ -290,7 +296,15 @@ Foam::pressController::pressController(const objectRegistry& obr)
     sensitivityModel_(sensitivityType::proportional),
     periodSensitivity_(0),
     FPredicted_(0),
-    hdotHeld_(0)
+    hdotHeld_(0),
+    forceConstraint_(true),
+    constraintTolerance_(2e-3),
+    maxTrials_(6),
+    stepSensitivity_(0),
+    trialIndex_(-1),
+    nTrials_(0),
+    trialHdot_(0),
+    trialF_(0)
 {
     readParameters();
 }
@@ -449,10 +463,28 @@ void Foam::pressController::update
                 << " (hdot_m = " << hdotM_ << ")" << endl;
 
             decide(t, F);
+            if (constrained())
+            {
+                // the first constrained step starts at the switch's speed
+                hdot_ = hdotStep;
+                stepSensitivity_ = 0;
+            }
         }
         else
         {
             hdot_ = profileSpeed(h);
+        }
+    }
+    else if (constrained())
+    {
+        // the next step starts from this step's speed corrected by its
+        // miss (the step's slope; extrapolating the speeds amplified their
+        // noise into an oscillation of period two steps)
+        accept(hdotStep, F, dt);
+        hdot_ = limitTrial(hdotStep, hdotStep - (F - maxForce_)/slope(F, hdotStep));
+        if (t >= periodEnd_ - tSmall())
+        {
+            periodEnd_ = t + controlPeriod_;
         }
     }
     else
@@ -469,6 +501,85 @@ void Foam::pressController::update
     tPrev_ = t;
     FPrev_ = F;
     hdotPrev_ = hdotStep;
+}
+
+
+Foam::scalar Foam::pressController::slope
+(
+    const scalar F,
+    const scalar hdot
+) const
+{
+    // The measured dF/dhdot of a step, within 1e-2 to 1 times F/hdot: a
+    // compacting charge's step answers its speed mostly through the
+    // compaction and the power-law friction of the step, ~0.1 F/hdot on the
+    // trials (F/hdot, viscous force ~ hdot, until measured)
+    const scalar Sp = F/hdot;
+    if (stepSensitivity_*Sp <= 0)
+    {
+        return Sp;
+    }
+    return sign(Sp)*min(max(mag(stepSensitivity_), 1e-2*mag(Sp)), mag(Sp));
+}
+
+
+Foam::scalar Foam::pressController::limitTrial
+(
+    const scalar hdot,
+    const scalar next
+)
+{
+    // at most a factor 2 per trial, never reversing the direction
+    return sign(hdot)*min(max(next*sign(hdot), 0.5*mag(hdot)), 2*mag(hdot));
+}
+
+
+Foam::scalar Foam::pressController::constrain
+(
+    const label timeIndex,
+    const scalar hdot,
+    const scalar F
+)
+{
+    if (timeIndex != trialIndex_)
+    {
+        trialIndex_ = timeIndex;
+        nTrials_ = 0;
+    }
+    ++nTrials_;
+
+    const scalar miss = F - maxForce_;
+    if (mag(miss) <= constraintTolerance_*maxForce_ || nTrials_ >= maxTrials_)
+    {
+        if (mag(miss) > constraintTolerance_*maxForce_)
+        {
+            Info<< "Press: force constraint missed by " << miss/maxForce_
+                << " after " << nTrials_ << " trial speeds" << endl;
+        }
+        return hdot;
+    }
+
+    // the slope: this step's secant, else the last step's
+    if (nTrials_ > 1 && mag(hdot - trialHdot_) > 1e-12*mag(hdot))
+    {
+        const scalar S = (F - trialF_)/(hdot - trialHdot_);
+        if (S*F/hdot > 0)
+        {
+            stepSensitivity_ = S;
+        }
+    }
+    const scalar S = slope(F, hdot);
+
+    trialHdot_ = hdot;
+    trialF_ = F;
+
+    const scalar hdotNew = limitTrial(hdot, hdot - miss/S);
+
+    Info<< "Press: force constraint, F/maxForce - 1 = " << miss/maxForce_
+        << " at hdot = " << hdot << ", next trial hdot = " << hdotNew
+        << " (dF/dhdot " << S << ")" << endl;
+
+    return hdotNew;
 }
 
 
@@ -502,6 +613,7 @@ void Foam::pressController::store(dictionary& d) const
     d.set("periodSensitivity", periodSensitivity_);
     d.set("FPredicted", FPredicted_);
     d.set("hdotHeld", hdotHeld_);
+    d.set("stepSensitivity", stepSensitivity_);
 }
 
 
@@ -529,6 +641,7 @@ void Foam::pressController::restore(const dictionary& d)
     periodSensitivity_ = d.getOrDefault<scalar>("periodSensitivity", 0);
     FPredicted_ = d.getOrDefault<scalar>("FPredicted", 0);
     hdotHeld_ = d.getOrDefault<scalar>("hdotHeld", 0);
+    stepSensitivity_ = d.getOrDefault<scalar>("stepSensitivity", 0);
 
     Info<< "Press: restart in " << (switched_ ? "force" : "velocity")
         << " mode at hdot = " << hdot_;

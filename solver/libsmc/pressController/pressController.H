@@ -21,10 +21,19 @@ Description
     end; the solver's time steps land on the period ends. Closing speeds are
     negative; hdot_m is the profile speed at the switch.
 
-    - exact: dead-beat force control, F = maxForce at the end of every
-      period. The 3D model cannot re-solve the flow for trial speeds, so the
-      speed is a per-period Newton/secant update on a linear model of the
-      force at the end of the next period,
+    - exact (forceConstraint yes, the default): F = maxForce at the end of
+      every time step. The creeping flow of a step is quasi-static, so the
+      closing speed is one more unknown of the step's outer iterations:
+      once the force has converged at a trial speed, constrain() gives the
+      next trial by a secant step on hdot (the slope dF/dhdot of this
+      step's trials, else the last step's; at the switch F/hdot), until
+      |F - maxForce| <= constraintTolerance maxForce (default 2e-3, twice the
+      force tolerance of the outer iterations) or
+      maxTrials (default 6) trials. A step starts from the last step's
+      speed corrected by its miss.
+    - exact with forceConstraint no: dead-beat force control at the end of
+      every period by a per-period Newton/secant update on a linear model
+      of the force at the end of the next period,
 
           F_1(hdot_1) = F_0 + S (hdot_1 - hdot_0) + r T_c hdot_1/hdot_0,
 
@@ -71,6 +80,9 @@ Usage
     profile         ( (0.01 -0.001) (0 -0.001) );   // (gap speed), gaps decreasing
     maxForce        4.4e6;
     controller      exact;                  // exact | pi | pi_paper
+    forceConstraint yes;                    // optional (exact): F = maxForce every step
+    constraintTolerance 2e-3;               // optional
+    maxTrials       6;                      // optional: trial speeds per step
     sensitivity     proportional;           // optional: proportional | secant
     controlPeriod   0.01;
     Pp 0.5; Pi 0.5; Kp 0.5; Ti 0.05;
@@ -156,6 +168,11 @@ private:
         wordList sensorNames_;
         scalarList sensorX_;
 
+        //- exact: the force held at every step by the step's speed
+        bool forceConstraint_;
+        scalar constraintTolerance_;
+        label maxTrials_;
+
 
     // State
 
@@ -215,6 +232,15 @@ private:
         scalar FPredicted_;
         scalar hdotHeld_;
 
+        //- Force constraint: dF/dhdot of a step at fixed old state (the last
+        //  step's secant; 0 until measured), the step's last converged trial
+        //  (speed, force) and the number of trials so far
+        scalar stepSensitivity_;
+        label trialIndex_;
+        label nTrials_;
+        scalar trialHdot_;
+        scalar trialF_;
+
 
     // Private Member Functions
 
@@ -235,6 +261,12 @@ private:
 
         //- End of the run after the switch (GREAT if none)
         scalar tEnd() const;
+
+        //- Force constraint: dF/dhdot of a step for force F at speed hdot
+        scalar slope(const scalar F, const scalar hdot) const;
+
+        //- Force constraint: the speed next, at most a factor 2 from hdot
+        static scalar limitTrial(const scalar hdot, const scalar next);
 
 
 public:
@@ -320,6 +352,31 @@ public:
 
             //- True once the run is endAfterSwitch past the switch
             bool finished(const scalar t) const;
+
+            //- Does the step's speed solve F = maxForce (exact, switched)?
+            bool constrained() const
+            {
+                return
+                    switched_ && forceConstraint_
+                 && controller_ == controllerType::exact;
+            }
+
+            //- Force constraint: the trial speed to try next in time step
+            //  timeIndex, given the force F converged at trial speed hdot;
+            //  hdot itself when F is within the tolerance or the trials are
+            //  spent
+            scalar constrain
+            (
+                const label timeIndex,
+                const scalar hdot,
+                const scalar F
+            );
+
+            //- The speed a step actually closed at (constrained steps)
+            void setSpeed(const scalar hdot)
+            {
+                hdot_ = hdot;
+            }
 
 
         // Restart

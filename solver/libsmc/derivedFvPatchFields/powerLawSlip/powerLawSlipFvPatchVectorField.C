@@ -113,6 +113,7 @@ Foam::powerLawSlipFvPatchVectorField::powerLawSlipFvPatchVectorField
     transformFvPatchVectorField(p, iF),
     alphaName_("alpha.smc"),
     muName_("mu"),
+    stressName_("fiberStress"),
     lambda_(0),
     m_(1),
     v0_(1),
@@ -134,6 +135,7 @@ Foam::powerLawSlipFvPatchVectorField::powerLawSlipFvPatchVectorField
     transformFvPatchVectorField(p, iF, dict),
     alphaName_(dict.lookupOrDefault<word>("alpha", "alpha.smc")),
     muName_(dict.lookupOrDefault<word>("mu", "mu")),
+    stressName_(dict.lookupOrDefault<word>("stress", "fiberStress")),
     lambda_(dict.get<scalar>("lambda")),
     m_(dict.get<scalar>("m")),
     v0_(dict.get<scalar>("v0")),
@@ -172,6 +174,7 @@ Foam::powerLawSlipFvPatchVectorField::powerLawSlipFvPatchVectorField
     transformFvPatchVectorField(ptf, p, iF, mapper),
     alphaName_(ptf.alphaName_),
     muName_(ptf.muName_),
+    stressName_(ptf.stressName_),
     lambda_(ptf.lambda_),
     m_(ptf.m_),
     v0_(ptf.v0_),
@@ -191,6 +194,7 @@ Foam::powerLawSlipFvPatchVectorField::powerLawSlipFvPatchVectorField
     transformFvPatchVectorField(ptf),
     alphaName_(ptf.alphaName_),
     muName_(ptf.muName_),
+    stressName_(ptf.stressName_),
     lambda_(ptf.lambda_),
     m_(ptf.m_),
     v0_(ptf.v0_),
@@ -211,6 +215,7 @@ Foam::powerLawSlipFvPatchVectorField::powerLawSlipFvPatchVectorField
     transformFvPatchVectorField(ptf, iF),
     alphaName_(ptf.alphaName_),
     muName_(ptf.muName_),
+    stressName_(ptf.stressName_),
     lambda_(ptf.lambda_),
     m_(ptf.m_),
     v0_(ptf.v0_),
@@ -278,6 +283,28 @@ void Foam::powerLawSlipFvPatchVectorField::updateCoeffs()
 
     const scalar vFloor = slipFloor_*v0_;
 
+    // The friction holds the SMC's whole traction on the mold, viscous and
+    // fiber stress: the stress field's tangential traction on the wall
+    // (sigma.n) counts as a secant viscosity muF of the face's shear
+    // g = snGrad_t, (mu + muF) g = mu g + (sigma.n)_t, exact once the outer
+    // iterations converge
+    scalarField muF(n.size(), Zero);
+    if (this->db().foundObject<volSymmTensorField>(stressName_))
+    {
+        const symmTensorField& sigmab =
+            lookupField<volSymmTensorField>(stressName_).boundaryField()[patchi];
+        const vectorField sng(snGrad());
+        forAll(muF, facei)
+        {
+            const vector g(sng[facei] - n[facei]*(n[facei] & sng[facei]));
+            const scalar g2 = magSqr(g);
+            if (g2 > VSMALL)
+            {
+                muF[facei] = max((sigmab[facei] & n[facei]) & g, 0)/g2;
+            }
+        }
+    }
+
     forAll(slipFactor_, facei)
     {
         // SMC slip factor u_s/u_c of the face
@@ -287,7 +314,8 @@ void Foam::powerLawSlipFvPatchVectorField::updateCoeffs()
         {
             const vector Ut(Urel[facei] - n[facei]*(n[facei] & Urel[facei]));
             const scalar uc = mag(Ut);
-            const scalar a = mup[facei]*deltaCoeffs[facei];   // eta/delta
+            // (eta + etaF)/delta
+            const scalar a = (mup[facei] + muF[facei])*deltaCoeffs[facei];
 
             if (uc > vFloor)
             {
@@ -363,6 +391,7 @@ void Foam::powerLawSlipFvPatchVectorField::write(Ostream& os) const
     fvPatchVectorField::write(os);
     os.writeEntry("alpha", alphaName_);
     os.writeEntryIfDifferent<word>("mu", "mu", muName_);
+    os.writeEntryIfDifferent<word>("stress", "fiberStress", stressName_);
     os.writeEntry("lambda", lambda_);
     os.writeEntry("m", m_);
     os.writeEntry("v0", v0_);

@@ -55,6 +55,7 @@ Usage
         moving       | normal velocity from moldSpeed       | no  | false
         direction    | direction of the mold motion         | no  | (0 0 1)
         mu           | dynamic viscosity field              | no  | mu
+        stress       | further stress field on the wall     | no  | fiberStress
         slipFloor    | floor of |u_s| relative to v0        | no  | 1e-3
     \endtable
 
@@ -70,6 +71,13 @@ Usage
         value   uniform (0 0 0);
     }
     \endverbatim
+
+    The friction balances the SMC's whole traction on the mold: the
+    viscous one and that of the volSymmTensorField named by stress (default
+    fiberStress, smcFoam's anisotropic fiber stress; ignored if absent),
+    whose tangential traction (sigma.n)_t enters as a secant viscosity of
+    the face's shear, eta -> eta + (sigma.n).g/|g|^2 with g the tangential
+    snGrad, exact once the outer iterations have converged.
 
     lambda 0 gives a free-slip wall (moving with the mold in the normal
     direction).
@@ -104,6 +112,10 @@ class powerLawSlipFvPatchVectorField
 
         //- Name of the dynamic viscosity field
         word muName_;
+
+        //- Name of the stress field besides the viscous one whose wall
+        //  traction the friction balances (the fiber stress)
+        word stressName_;
 
         //- Friction coefficient lambda [Pa s/m]
         scalar lambda_;

@@ -6,6 +6,7 @@
 #include "crossWLF.H"
 #include "addToRunTimeSelectionTable.H"
 #include "surfaceFields.H"
+#include "fvcGrad.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
 
@@ -89,6 +90,16 @@ const Foam::volScalarField& Foam::viscosityModels::crossWLF::T() const
 
 
 Foam::tmp<Foam::volScalarField>
+Foam::viscosityModels::crossWLF::deviatoricStrainRate() const
+{
+    // sqrt(2 D':D'), D' = dev(symm(grad(U))): the compaction rate tr(D) of
+    // a compressible SMC does not shear the paste (strainRate() counts it:
+    // sqrt(1.5) too high in pure compaction)
+    return sqrt(2.0)*mag(dev(symm(fvc::grad(U_))));
+}
+
+
+Foam::tmp<Foam::volScalarField>
 Foam::viscosityModels::crossWLF::calcNu() const
 {
     const volScalarField dT(T() - Tstar_);
@@ -103,7 +114,7 @@ Foam::viscosityModels::crossWLF::calcNu() const
 
     return
         eta0
-       /(scalar(1) + pow(strainRate()/shearRate0_, scalar(1) - n_))
+       /(scalar(1) + pow(deviatoricStrainRate()/shearRate0_, scalar(1) - n_))
        /rho_;
 }
 

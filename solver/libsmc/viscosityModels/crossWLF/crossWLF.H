@@ -13,10 +13,11 @@ Description
         eta0(T)    = D1 exp(-alpha1 (T - Tstar)/(alpha2 + T - Tstar)),
         nu         = eta/rho.
 
-    sr is viscosityModel::strainRate() = sqrt(2) mag(symm(grad(U))). The
-    physics notes define the equivalent shear rate as sqrt(2 D':D') with the
-    deviator D' = D - tr(D)/3 I; for the incompressible core (tr D = div U = 0)
-    D' = D and the two are the same, since mag(D) = sqrt(D && D).
+    sr is the equivalent shear rate of the physics notes, sqrt(2 D':D') with
+    the deviator D' = D - tr(D)/3 I (deviatoricStrainRate), in the cells and
+    on the boundary faces. OpenFOAM's strainRate() = sqrt(2 D:D) also counts
+    the compaction rate tr(D) of a compressible SMC: sqrt(1.5) times sr in
+    pure compaction, eta 8-12 % low at the trials' rates.
 
     T is looked up from the registry by the name TName (default T); the model
     fails with a clear message if that field is absent (it is never replaced
@@ -115,6 +116,9 @@ class crossWLF
 
         //- Calculate and return the kinematic viscosity
         tmp<volScalarField> calcNu() const;
+
+        //- sqrt(2 D':D'), D' the deviatoric rate of strain
+        tmp<volScalarField> deviatoricStrainRate() const;
 
 
 public:
