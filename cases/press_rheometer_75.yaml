@@ -38,12 +38,11 @@ numerics:
   oned:
     cells: 80             # converged; the paper used 40 points
     temperature: conduction
-  foam:                   # a coarse 2D strip: a few minutes on 2 cores
+  foam:                   # a 2D strip through the hold (output.end_after_switch)
     cells_x: 160
     cells_z: 6
     max_delta_t: 5 ms
     processors: 2
-    end_after_switch: 2 s # the 1D model fills the tool 0.88 s after the switch
 
 output:
   end_after_switch: 8 s

@@ -253,3 +253,42 @@ def test_a_compacting_charge_stays_full(tmp_path):
     assert len(kept) == len(p["t"])
     assert max(kept) > 0                       # the correction acted
     assert alpha.min() >= 1 - 1e-9
+
+
+def test_the_press_holds_its_force_on_a_full_mold(tmp_path):
+    """The hold: the charge fills the whole mold, the press switches at 20 kN and holds it
+    for 0.1 s with the vent shut for the paste (vent_open_to_end 0, the default with
+    compaction). The exact press solves each step's closing speed with the outer iterations
+    (the force constraint): from three control periods after the switch the force is within
+    1 % RMS and 3 % of F_max at every step, the closing speed slows to rest without
+    reversing, every sensor reads F_max/(L W), the gap matches the 1D model's exact control
+    and the SMC stays in the mold (mass balance 1e-4, vent loss < 0.1 %)."""
+    from foamsmc.foam.post import force_hold
+
+    overrides = ["geometry.stack_length=200 mm", "press.max_force=20 kN",
+                 "output.end_after_switch=0.1 s", "output.max_time=1 s"]
+    case, p = run(tmp_path / "hold", *overrides)
+    assert case.numerics.foam.vent_open_to_end == 0
+    g, pr = case.geometry, case.press
+    ts = p["t"][np.argmax(p["mode"] == "force")]
+    hold = force_hold(p, pr.max_force, pr.control_period)
+    nominal = pr.max_force / (g.tool_length * g.tool_width)
+    sensors = np.array([p[f"p_{n}"][-1] for n in g.sensors])
+    oned = run_oned(load_case(CASE, [*PASTE, *overrides]), progress=False)
+    closing = oned.series("h")[0] - oned.series("h")[-1]
+    dh = abs(p["h"][-1] - oned.series("h")[-1])
+    balance = abs((p["smcMass"][-1] + p["smcOut"][-1]) / p["smcMass"][0] - 1)
+    loss = p["smcOut"][-1] / p["smcMass"][0]
+    print(f"\nhold of a full mold: switch {ts * 1e3:.1f} ms (1D {oned.t_switch * 1e3:.1f}), force "
+          f"{hold['rms']:.1e} RMS, {hold['max']:.1e} max over {hold['steps']} steps; sensors "
+          f"{sensors.min() / nominal - 1:+.1e} .. {sensors.max() / nominal - 1:+.1e} of F/(LW); "
+          f"gap {dh * 1e9:.0f} nm from the 1D model's ({closing * 1e6:.0f} um closed); mass "
+          f"{balance:.1e}, vent {loss:.1e}")
+    # ran through the hold (ts is press.dat's first step in force control, one after the
+    # switch's)
+    assert p["t"][-1] == pytest.approx(ts + 0.1, abs=1.01 * case.numerics.foam.max_delta_t)
+    assert hold["rms"] < 0.01 and hold["max"] < 0.03
+    assert hold["hdot_sign_changes"] == 0 and abs(p["hdot"][-1]) < 0.01 * abs(p["hdot"][0])
+    assert np.abs(sensors / nominal - 1).max() < 0.03
+    assert dh < 0.01 * closing
+    assert balance < 1e-4 and loss < 1e-3

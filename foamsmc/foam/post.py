@@ -123,6 +123,32 @@ def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: fr[k] for k in keys}
 
 
+def fill_time(data: dict[str, np.ndarray], tool_length: float) -> float | None:
+    """Time (s) the flow front X first reaches the tool's end (within 1 um), None before."""
+    if "X" not in data:
+        return None
+    full = np.flatnonzero(data["X"] >= tool_length - 1e-6)
+    return float(data["t"][full[0]]) if full.size else None
+
+
+def force_hold(data: dict[str, np.ndarray], max_force: float, period: float,
+               periods: int = 3) -> dict[str, float] | None:
+    """How well the press held F_max from ``periods`` control periods after the switch on:
+    the RMS and the largest |F/F_max - 1| over those steps and the number of sign changes of
+    the closing speed; None if the run never switched or ended before."""
+    ts = switch_time(data)
+    if ts is None:
+        return None
+    held = data["t"] >= ts + periods * period - 1e-12
+    if not held.any():
+        return None
+    e = data["F"][held] / max_force - 1
+    hdot = data["hdot"][held]
+    return {"rms": float(np.sqrt(np.mean(e ** 2))), "max": float(np.abs(e).max()),
+            "steps": int(held.sum()),
+            "hdot_sign_changes": int(np.count_nonzero(np.diff(np.sign(hdot)) != 0))}
+
+
 def vent_loss(data: dict[str, np.ndarray]) -> float:
     """SMC mass through the vent at the end relative to the initial mass in the domain."""
     return float(data["smcOut"][-1] / data["smcMass"][0])
@@ -144,6 +170,15 @@ def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
     else:
         lines.append(f"  switch to force control   {ts:8.3f} s after first contact, gap "
                      f"{units.to(float(np.interp(ts, t, h)), 'mm'):.3f} mm")
+        hold = force_hold(data, case.press.max_force, case.press.control_period)
+        if hold is not None:
+            lines.append(f"  force after the switch    |F/F_max - 1| {hold['rms'] * 100:.2f} % RMS, "
+                         f"{hold['max'] * 100:.2f} % at most over {hold['steps']} steps (from 3 "
+                         f"control periods on)")
+    tf = fill_time(data, g.tool_length)
+    if tf is not None:
+        lines.append(f"  tool filled (front at the end) {tf:8.3f} s"
+                     + (f", {tf - ts:.3f} s after the switch" if ts is not None else ""))
     lines += [f"  peak force                {units.to(F.max(), 'kN'):8.1f} kN",
               f"  final gap                 {units.to(h[-1], 'mm'):8.3f} mm"]
     sensors = [k for k in data if k.startswith("p_")]

@@ -145,15 +145,22 @@ void Foam::ventFvPatchField<Type>::updateCoeffs()
         return;
     }
 
-    // closure of each face: 0 open (air), 1 shut (paste)
+    // closure of each face: 0 open (air), 1 shut (paste), from the larger
+    // SMC fraction of the face and of its cell: the face value of alpha's
+    // inletOutlet follows the sign of the flux, and with the paste at a
+    // shut vent (flux ~ 0) it flipped between the cell's and the inlet's
+    // from one outer iteration to the next (a full mold's hold: a cycle of
+    // period two that never converged)
+    const fvPatchScalarField& alphaPatch =
+        this->patch().template
+            lookupPatchField<volScalarField, scalar>(alphaName_);
     const scalarField alphap
     (
         min
         (
             max
             (
-                this->patch().template
-                    lookupPatchField<volScalarField, scalar>(alphaName_)
+                max(alphaPatch, alphaPatch.patchInternalField())
                /max(alphaClosed_, SMALL),
                 scalar(0)
             ),

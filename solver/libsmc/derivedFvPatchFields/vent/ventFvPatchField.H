@@ -33,7 +33,7 @@ Group
 Description
     A mold vent: open for the air, closed for the SMC. A mixed condition
     whose fixed-value fraction is the closure c = min(alpha_f/alphaClosed, 1)
-    of the face, alpha_f its SMC fraction (fixedIn smc: the velocity, fixed
+    of the face, alpha_f the larger SMC fraction of the face and its cell (fixedIn smc: the velocity, fixed
     to refValue = 0 where the paste reaches the vent, zero gradient where
     air leaves), or 1 - c (fixedIn air: the pressure, fixed to refValue
     where air leaves, zero gradient, i.e. no flux driven by it, where the
