@@ -38,6 +38,11 @@ numerics:
   oned:
     cells: 80             # converged; the paper used 40 points
     temperature: conduction
+  foam:                   # a 2D strip through the hold (output.end_after_switch)
+    cells_x: 160
+    cells_z: 6
+    max_delta_t: 5 ms
+    processors: 2
 
 output:
   end_after_switch: 8 s

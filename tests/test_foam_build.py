@@ -67,7 +67,7 @@ def test_dictionaries_hold_the_case_in_si(case, built):
     assert press["sensors"] == pytest.approx({n: s.x for n, s in g.sensors.items()}, rel=1e-12)
     assert press["sensors"]["P2"] == pytest.approx(0.146)
     assert (press["controller"], press["controlPeriod"], press["endAfterSwitch"]) == \
-        ("exact", 0.01, 2)   # numerics.foam.end_after_switch, not the 8 s of the 1D model
+        ("exact", 0.01, 8)   # output.end_after_switch: smcFoam runs through the hold
     assert (press["Pp"], press["Pi"], press["Kp"], press["Ti"]) == (0.5, 0.5, 0.5, 0.05)
     assert (press["topPatch"], press["bottomPatch"]) == ("topMold", "bottomMold")
 
@@ -183,6 +183,23 @@ def test_bad_case_fails_before_anything_is_written(tmp_path, capsys):
         load_case(CASE, ["numerics.foam.vent_fraction=0.01"])
     with pytest.raises(InputError, match="air_viscosity"):
         load_case(CASE, ["numerics.foam.air_viscosity=1e-3"])      # no unit
+
+
+@pytest.mark.parametrize("overrides, key", [
+    (["numerics.foam.cells_x=10"], "cells_x"),        # 80 mm cells: P6 and P7 share one
+    (["numerics.foam.compaction=false", "numerics.foam.vent_open_to_end=0"],
+     "vent_open_to_end"),                              # a hold the incompressible SMC cannot
+])
+def test_case_the_mesh_or_solver_cannot_run_fails_in_build_case(tmp_path, capsys, overrides,
+                                                                 key):
+    """A mesh too coarse to tell the sensors apart, a hold after filling without compaction:
+    exit 2 naming the file and the key with what was expected, nothing written."""
+    out = tmp_path / "never"
+    assert main(["build-case", str(CASE), "-o", str(out),
+                 *[a for o in overrides for a in ("--set", o)]]) == 2
+    err = capsys.readouterr().err
+    assert key in err and "press_rheometer_75.yaml" in err and ("expected" in err or "needs" in err)
+    assert not out.exists()
 
 
 def test_existing_folder_is_kept_unless_overwrite(case, tmp_path):
