@@ -57,12 +57,11 @@
         )
        *runTime.deltaTValue();
 
-    // The tool is full when the paste shuts the vent (libsmc's vent
-    // condition, its fixed-value fraction on U): the incompressible SMC can
-    // then not be squeezed further, the pressure equation loses its last
-    // fixed value and the iterations diverge. The run ends there, its front
-    // at the tool's end (the 1D model's X = X_max; the smeared front then
-    // leaves the last ~2 cells before the vent below alpha = 0.5).
+    // The vent is shut where the paste reaches it (libsmc's vent condition,
+    // its fixed-value fraction on U). A compressible SMC then carries the
+    // force through the hold; an incompressible one cannot be squeezed
+    // further (the pressure equation loses its last fixed value): the run
+    // ends once less than ventOpenToEnd of the vent is open (0: never).
     scalar ventOpen = 1;
     {
         const fvPatchVectorField& Uvent = U.boundaryField()[ventPatchi];
@@ -82,7 +81,8 @@
     const bool full = ventOpen < press.ventOpenToEnd();
 
     // Flow front: the farthest point of a cell the SMC fills to half or more
-    // (the tip of the fountain flow); the tool's end once it is full
+    // (the tip of the fountain flow; the tool is filled when it reaches the
+    // tool's end); the tool's end once a run without hold ends full
     scalar X = mesh.bounds().max().x();
     if (!full)
     {
@@ -134,7 +134,12 @@
     pressState.set("smcOut", smcOut);
     pressState.set("moldSpeed", hdot);
 
-    if (press.switched() && press.speed() != hdot)
+    if (press.constrained())
+    {
+        Info<< "Press: the next step starts at hdot = " << press.speed()
+            << endl;
+    }
+    else if (press.switched() && press.speed() != hdot)
     {
         Info<< "Press: next control period hdot = " << press.speed()
             << " (dF/dhdot " << press.sensitivity()
