@@ -292,3 +292,21 @@ def test_the_press_holds_its_force_on_a_full_mold(tmp_path):
     assert np.abs(sensors / nominal - 1).max() < 0.03
     assert dh < 0.01 * closing
     assert balance < 1e-4 and loss < 1e-3
+
+
+def test_the_paper_pi_press_follows_the_oned_model(tmp_path):
+    """press.controller pi_paper (the paper's discrete law, explicit in the history) on the
+    compacting strip of the secant test: the 3D press acts on its force as the 1D model's on
+    its own, so the two force histories after the switch agree within 5 % of F_max RMS (3.4 %;
+    both overshoot F_max by ~20 % RMS, the law's own behaviour on this stiff charge). The
+    continuous pi runs as well (its 1D model opens the mold, the 3D press does not: 35 %)."""
+    overrides = ["press.max_force=2 kN", "output.max_time=150 ms", "press.controller=pi_paper"]
+    case, p = run(tmp_path / "pi_paper", *overrides)
+    oned = run_oned(load_case(CASE, [*PASTE, *overrides]), progress=False)
+    after = p["t"] > oned.t_switch + 0.03
+    F1 = np.interp(p["t"][after], oned.series("t"), oned.series("F"))
+    diff = np.sqrt(np.mean((p["F"][after] - F1) ** 2)) / case.press.max_force
+    print(f"\npi_paper press: 3D force within {diff:.1e} of F_max RMS of the 1D model's")
+    assert np.any(p["mode"] == "force") and diff < 0.05
+    _, q = run(tmp_path / "pi", *overrides[:-1], "press.controller=pi")
+    assert np.any(q["mode"] == "force") and np.all(np.isfinite(q["F"]))
