@@ -514,7 +514,9 @@ Foam::scalar Foam::pressController::slope
     // compacting charge's step answers its speed mostly through the
     // compaction and the power-law friction of the step, ~0.1 F/hdot on the
     // trials (F/hdot, viscous force ~ hdot, until measured)
-    const scalar Sp = F/hdot;
+    const scalar h =
+        mag(hdot) > VSMALL ? hdot : -max(1e-6*mag(hdotM_), VSMALL);
+    const scalar Sp = F/h;
     if (stepSensitivity_*Sp <= 0)
     {
         return Sp;
@@ -527,10 +529,16 @@ Foam::scalar Foam::pressController::limitTrial
 (
     const scalar hdot,
     const scalar next
-)
+) const
 {
-    // at most a factor 2 per trial, never reversing the direction
-    return sign(hdot)*min(max(next*sign(hdot), 0.5*mag(hdot)), 2*mag(hdot));
+    // at most a factor 2 per trial, never reversing the direction, and no
+    // slower than 1e-6 of the profile speed at the switch: a charge whose
+    // force creeps above maxForce at rest (the hold) would otherwise halve
+    // the speed every step down to 0, where F/hdot is undefined
+    const scalar floor = 1e-6*mag(hdotM_);
+    return
+        sign(hdot)
+       *max(min(max(next*sign(hdot), 0.5*mag(hdot)), 2*mag(hdot)), floor);
 }
 
 
@@ -563,7 +571,7 @@ Foam::scalar Foam::pressController::constrain
     if (nTrials_ > 1 && mag(hdot - trialHdot_) > 1e-12*mag(hdot))
     {
         const scalar S = (F - trialF_)/(hdot - trialHdot_);
-        if (S*F/hdot > 0)
+        if (S*F*hdot > 0)
         {
             stepSensitivity_ = S;
         }

@@ -265,8 +265,9 @@ private:
         //- Force constraint: dF/dhdot of a step for force F at speed hdot
         scalar slope(const scalar F, const scalar hdot) const;
 
-        //- Force constraint: the speed next, at most a factor 2 from hdot
-        static scalar limitTrial(const scalar hdot, const scalar next);
+        //- Force constraint: the speed next, at most a factor 2 from hdot,
+        //  at least 1e-6 of the switch's profile speed
+        scalar limitTrial(const scalar hdot, const scalar next) const;
 
 
 public:
