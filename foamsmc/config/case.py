@@ -267,15 +267,6 @@ class Case(Strict):
         if self.press.profile[0][0] < h0:
             raise ValueError(f"press.profile starts at a gap of {self.press.profile[0][0] * 1e3:g} "
                              f"mm, below the stack height {h0 * 1e3:g} mm: the mold must start open")
-        # the smcFoam mesh must tell the sensors apart: each in a cell column of its own
-        f, xs = self.numerics.foam, sorted(s.x for s in self.geometry.sensors.values())
-        dx = self.geometry.tool_length / f.cells_x
-        gaps = [b - a for a, b in zip(xs, xs[1:])]
-        if gaps and min(gaps) < dx:
-            need = math.ceil(self.geometry.tool_length / min(gaps))
-            raise ValueError(f"numerics.foam.cells_x {f.cells_x} gives cells of {dx * 1e3:g} mm, "
-                             f"wider than the closest sensors' spacing {min(gaps) * 1e3:g} mm: "
-                             f"expected cells_x >= {need}")
         if self.bundles is not None:
             n = self.material.fibers.length / self.bundles.segment_length
             if abs(n - round(n)) > 1e-6 or round(n) < 1:

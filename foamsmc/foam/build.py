@@ -310,7 +310,16 @@ def _bundle_properties(case: Case, population) -> str:
                              else f"contactStiffness  {num(case.bundles.contact_stiffness)};")})
 
 
-def _check_names(case: Case) -> None:
+def _check_case(case: Case) -> None:
+    # the mesh must tell the sensors apart: each in a cell column of its own
+    f, xs = case.numerics.foam, sorted(s.x for s in case.geometry.sensors.values())
+    dx = case.geometry.tool_length / f.cells_x
+    gaps = [b - a for a, b in zip(xs, xs[1:])]
+    if gaps and min(gaps) < dx:
+        raise InputError(f"{f.cells_x} cells along the tool are {dx * 1e3:g} mm wide, wider than "
+                         f"the closest sensors' spacing {min(gaps) * 1e3:g} mm: expected "
+                         f"cells_x >= {math.ceil(case.geometry.tool_length / min(gaps))}",
+                         file=case.file, key="numerics.foam.cells_x")
     for name in case.geometry.sensors:
         if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
             raise InputError("sensor names must be words of letters, digits and _ (they name "
@@ -350,7 +359,7 @@ def fiber_stress_ratio(case: Case) -> float:
 
 def render(case: Case) -> dict[str, str]:
     """Text of every file of the case (relative path -> text), nothing written."""
-    _check_names(case)
+    _check_case(case)
     g, m, p, pr, f = case.geometry, case.material, case.process, case.press, case.numerics.foam
     mesh = Mesh.from_case(case)
     v, fr, th = m.viscosity, m.friction, m.thermal
