@@ -1,14 +1,19 @@
 """Unit parsing, the material card and its error messages."""
 
+import json
 import math
 import textwrap
+from pathlib import Path
 
 import pytest
 import yaml
 
 from foamsmc import units
+from foamsmc.cli import main
 from foamsmc.config.material import CARDS, load_material
 from foamsmc.errors import InputError
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.mark.parametrize("text, dim, si", [
@@ -144,3 +149,21 @@ def test_eos_table_from_csv_file(tmp_path):
 def test_override_bad_syntax():
     with pytest.raises(InputError, match="dotted.key=value"):
         load_material(overrides=["friction.lambda"])
+
+
+@pytest.mark.parametrize("name", ["../../x", "a/b", "x\nrm -rf ~", "x; touch pwned", "$(id)",
+                                  ".hidden", "-x", "x y", "a" * 101])
+def test_case_name_is_a_safe_identifier(tmp_path, capsys, name):
+    """The case name names output folders (results/<name>/...) and appears in the generated
+    Allrun: anything but letters, digits, _ - . is refused, with the key, before anything is
+    written (a newline and a command in it would have run from Allrun; ../../x made oned
+    write outside its folder)."""
+    case = tmp_path / "case.yaml"
+    text = (ROOT / "cases" / "press_rheometer_75.yaml").read_text()
+    case.write_text(text.replace("name: press_rheometer_75", f"name: {json.dumps(name)}"))
+    out = tmp_path / "out"
+    for cmd in (["build-case", str(case), "-o", str(out)], ["oned", str(case), "-o", str(out)]):
+        assert main(cmd) == 2
+        err = capsys.readouterr().err
+        assert "'name'" in err and "letters, digits" in err
+    assert not out.exists()

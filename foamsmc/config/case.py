@@ -9,6 +9,7 @@ too (``--set material.friction.lambda="0 MPa s/m"``).
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Optional, Literal
 
@@ -260,6 +261,16 @@ class Case(Strict):
     numerics: Numerics = Numerics()
     output: Output = Output()
     _file: str | None = pydantic.PrivateAttr(default=None)
+
+    @pydantic.field_validator("name")
+    @classmethod
+    def _safe_name(cls, v):
+        # it names output folders and appears in generated scripts
+        if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}", v):
+            raise ValueError(f"expected a name of letters, digits, _ - and . (not starting with "
+                             f". or -, at most 100 characters: it names folders and appears in "
+                             f"scripts), got {v!r}")
+        return v
 
     @pydantic.model_validator(mode="after")
     def _consistent(self):
