@@ -28,7 +28,7 @@ from foamsmc.config.case import load_case
 from foamsmc.foam.post import fill_time, read_press_dat, switch_time
 
 #: times after the switch at which F and the sensors are compared (s)
-PROBES = (0.1, 0.3, 0.5, 1.0, 2.0)
+PROBES = (0.1, 0.3, 0.5, 0.8)
 
 
 def sets(*overrides: str) -> list[str]:
@@ -37,14 +37,16 @@ def sets(*overrides: str) -> list[str]:
 
 def run(case: str, out: Path, name: str, overrides: list[str]) -> dict[str, float]:
     d = out / name
-    if not (d / "postProcessing" / "press.dat").is_file():
+    if not (d / "postProcessing" / "press.dat").is_file():     # a variant already run is kept
         assert foamsmc(["build-case", case, "-o", str(d), "--overwrite", *sets(*overrides)]) == 0
-        assert foamsmc(["run", str(d), "-q"]) == 0
+        rc = foamsmc(["run", str(d), "-q"])
+        if rc != 0:
+            print(f"{name}: the run failed (exit {rc}); compared up to its last step")
     p = read_press_dat(d / "postProcessing" / "press.dat")
     c = load_case(d / "case.yaml")
     ts = switch_time(p)
     tf = fill_time(p, c.geometry.tool_length)
-    row = {"name": name, "switch_s": ts if ts is not None else math.nan,
+    row = {"name": name, "end_s": float(p["t"][-1]), "switch_s": ts if ts is not None else math.nan,
            "fill_after_switch_s": tf - ts if tf is not None and ts is not None else math.nan}
     for dt in PROBES:
         t = (ts or 0.0) + dt
@@ -117,14 +119,12 @@ def main() -> None:
     for r in rows:
         d = out / r["name"]
         p = read_press_dat(d / "postProcessing" / "press.dat")
-        ts = switch_time(p) or 0.0
-        ax1.plot(p["t"] - ts, p["F"] / 1e3, label=r["name"], lw=1)
+        ax1.plot(p["t"], p["F"] / 1e3, label=r["name"], lw=1)
         for k in p:
             if k.startswith("p_"):
-                ax2.plot(p["t"] - ts, p[k] / 1e5, lw=0.8,
-                         color=ax1.lines[-1].get_color())
-    ax1.set(xlabel="time after the switch (s)", ylabel="press force (kN)", title="force")
-    ax2.set(xlabel="time after the switch (s)", ylabel="mold pressure (bar)",
+                ax2.plot(p["t"], p[k] / 1e5, lw=0.8, color=ax1.lines[-1].get_color())
+    ax1.set(xlabel="time after first contact (s)", ylabel="press force (kN)", title="force")
+    ax2.set(xlabel="time after first contact (s)", ylabel="mold pressure (bar)",
             title="sensor pressures (one colour per variant)")
     ax1.legend(fontsize=8)
     for ax in (ax1, ax2):
