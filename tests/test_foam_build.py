@@ -438,3 +438,26 @@ def test_bad_orientation_file_fails_before_anything_is_written(tmp_path, capsys)
         good = tmp_path / "good.csv"
         _orientation_csv(good, np.zeros((1, 3)), np.array([np.diag([0.5, 0.5, 0])]))
         run(load_case(CASE, [f"fibers.initial_orientation={good}"]), progress=False)
+
+
+def test_fill_time_and_force_hold_of_a_press_history():
+    """post's fill time is the first step whose front reaches the tool's end; the force hold
+    counts from three control periods after the first step in force control."""
+    from foamsmc.foam.post import fill_time, force_hold
+
+    t = np.arange(0, 1.0, 0.01)
+    mode = np.where(t < 0.2, "velocity", "force")
+    F = np.where(t < 0.2, 1e3 * t, 1000.0 * (1 + 0.01 * np.cos(50 * t)))
+    F[np.isclose(t, 0.25)] = 1050.0                       # one step 5 % off, after 3 periods
+    X = np.minimum(0.6 + t, 0.8)
+    hdot = np.where(t < 0.2, -1e-3, -1e-4)
+    data = {"t": t, "mode": mode, "F": F, "X": X, "hdot": hdot}
+    assert fill_time(data, 0.8) == pytest.approx(0.2)
+    assert fill_time({**data, "X": np.full_like(t, 0.7)}, 0.8) is None
+    hold = force_hold(data, 1000.0, 0.01)
+    held = t >= 0.2 + 0.03 - 1e-12
+    e = F[held] / 1000.0 - 1
+    assert hold["steps"] == held.sum() and hold["max"] == pytest.approx(0.05)
+    assert hold["rms"] == pytest.approx(np.sqrt(np.mean(e ** 2)))
+    assert hold["hdot_sign_changes"] == 0
+    assert force_hold({**data, "mode": np.full(t.size, "velocity")}, 1000.0, 0.01) is None
