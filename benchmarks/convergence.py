@@ -29,6 +29,8 @@ from foamsmc.foam.post import fill_time, read_press_dat, switch_time
 
 #: times after the switch at which F and the sensors are compared (s)
 PROBES = (0.1, 0.3, 0.5, 0.8)
+#: times after first contact at which F is compared (before the switch: the same press history)
+CONTACT_PROBES = (0.9, 1.1, 1.3)
 
 
 def sets(*overrides: str) -> list[str]:
@@ -48,6 +50,9 @@ def run(case: str, out: Path, name: str, overrides: list[str]) -> dict[str, floa
     tf = fill_time(p, c.geometry.tool_length)
     row = {"name": name, "end_s": float(p["t"][-1]), "switch_s": ts if ts is not None else math.nan,
            "fill_after_switch_s": tf - ts if tf is not None and ts is not None else math.nan}
+    for tc in CONTACT_PROBES:
+        ok = p["t"][-1] >= tc
+        row[f"F_kN@t={tc:g}"] = float(np.interp(tc, p["t"], p["F"])) / 1e3 if ok else math.nan
     for dt in PROBES:
         t = (ts or 0.0) + dt
         ok = ts is not None and p["t"][-1] >= t
@@ -64,6 +69,8 @@ def richardson(f: list[float]) -> tuple[float, float]:
     if not all(map(math.isfinite, f)) or (f2 - f3) == 0 or (f1 - f2) / (f2 - f3) <= 0:
         return math.nan, math.nan
     p = math.log((f1 - f2) / (f2 - f3)) / math.log(2)
+    if p <= 0:                                 # the differences grow: not converging
+        return p, math.nan
     return p, f3 + (f3 - f2) / (2 ** p - 1)
 
 
@@ -103,7 +110,7 @@ def main() -> None:
           + (" | observed order | Richardson | error of each mesh |" if len(mesh_rows) == 3
              else " | finer − coarser |"))
     print("|---" * (len(rows) + (4 if len(mesh_rows) == 3 else 2)) + "|")
-    for k in keys[1:]:
+    for k in keys[2:]:                          # not the name and the end time
         vals = [r[k] for r in rows]
         line = f"| {k} | " + " | ".join(f"{v:.4g}" for v in vals)
         if len(mesh_rows) == 3:
