@@ -168,6 +168,12 @@ def test_parallel_run_matches_serial(friction_run, tmp_path):
     print(f"\n2 ranks against serial: force {errF:.2e}, sensors {errp:.2e}")
     assert errF < 0.005 and errp < 0.005
     assert (d / "processor1").is_dir() and (d / "0.05" / "U").is_file()   # reconstructed
+    # the utilities load libsmc (controlDict libs): the vent is reconstructed as itself, not as
+    # a generic patch field (whose refValue, mapped from the rank without vent faces, came back
+    # as an unreadable List<scalar> of garbage)
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    U = ParsedParameterFile(str(d / "0.05" / "U"))["boundaryField"]
+    assert U["vent"]["type"] == "vent" and str(U["vent"]["refValue"]) == "uniform (0 0 0)"
 
 
 def test_resume_after_the_switch_continues_the_run(tmp_path):

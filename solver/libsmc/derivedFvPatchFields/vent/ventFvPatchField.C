@@ -41,7 +41,8 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(p, iF),
     alphaName_("alpha.smc"),
     fixedInSmc_(true),
-    alphaClosed_(0.05)
+    alphaClosed_(0.05),
+    fixedValue_(Zero)
 {
     this->refValue() = Zero;
     this->refGrad() = Zero;
@@ -61,8 +62,11 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(ptf, p, iF, mapper),
     alphaName_(ptf.alphaName_),
     fixedInSmc_(ptf.fixedInSmc_),
-    alphaClosed_(ptf.alphaClosed_)
-{}
+    alphaClosed_(ptf.alphaClosed_),
+    fixedValue_(ptf.fixedValue_)
+{
+    this->refValue() = fixedValue_;
+}
 
 
 template<class Type>
@@ -76,7 +80,8 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(p, iF),
     alphaName_(dict.lookupOrDefault<word>("alpha", "alpha.smc")),
     fixedInSmc_(true),
-    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", 0.05))
+    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", 0.05)),
+    fixedValue_(Zero)
 {
     this->patchType() = dict.lookupOrDefault<word>("patchType", word::null);
 
@@ -89,7 +94,24 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     }
     fixedInSmc_ = (fixedIn == "smc");
 
-    this->refValue() = Field<Type>("refValue", dict, p.size());
+    // refValue: uniform (of a nonuniform list, the first value)
+    {
+        ITstream& is = dict.lookup("refValue");
+        const token t(is);
+        if (t.isWord() && t.wordToken() == "uniform")
+        {
+            is >> fixedValue_;
+        }
+        else
+        {
+            const Field<Type> f("refValue", dict, p.size());
+            if (f.size())
+            {
+                fixedValue_ = f[0];
+            }
+        }
+    }
+    this->refValue() = fixedValue_;
 
     if (dict.found("value"))
     {
@@ -117,8 +139,11 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(ptf),
     alphaName_(ptf.alphaName_),
     fixedInSmc_(ptf.fixedInSmc_),
-    alphaClosed_(ptf.alphaClosed_)
-{}
+    alphaClosed_(ptf.alphaClosed_),
+    fixedValue_(ptf.fixedValue_)
+{
+    this->refValue() = fixedValue_;
+}
 
 
 template<class Type>
@@ -131,8 +156,11 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(ptf, iF),
     alphaName_(ptf.alphaName_),
     fixedInSmc_(ptf.fixedInSmc_),
-    alphaClosed_(ptf.alphaClosed_)
-{}
+    alphaClosed_(ptf.alphaClosed_),
+    fixedValue_(ptf.fixedValue_)
+{
+    this->refValue() = fixedValue_;
+}
 
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
@@ -168,6 +196,7 @@ void Foam::ventFvPatchField<Type>::updateCoeffs()
         )
     );
 
+    this->refValue() = fixedValue_;
     if (fixedInSmc_)
     {
         this->valueFraction() = alphap;
@@ -188,7 +217,9 @@ void Foam::ventFvPatchField<Type>::write(Ostream& os) const
     os.writeEntryIfDifferent<word>("alpha", "alpha.smc", alphaName_);
     os.writeEntry("fixedIn", word(fixedInSmc_ ? "smc" : "air"));
     os.writeEntryIfDifferent<scalar>("alphaClosed", 0.05, alphaClosed_);
-    this->refValue().writeEntry("refValue", os);
+    os.writeKeyword("refValue")
+        << word("uniform") << token::SPACE << fixedValue_
+        << token::END_STATEMENT << nl;
     this->writeEntry("value", os);
 }
 

@@ -49,7 +49,7 @@ Usage
         alpha        | SMC phase-fraction field         | no  | alpha.smc
         fixedIn      | smc or air                       | yes |
         alphaClosed  | alpha_f from which a face is shut | no  | 0.05
-        refValue     | value where fixed                | yes |
+        refValue     | value where fixed, uniform       | yes |
     \endtable
 
     \verbatim
@@ -109,6 +109,11 @@ protected:
 
         //- SMC fraction from which a face is closed
         scalar alphaClosed_;
+
+        //- The value where the vent is fixed, uniform over the patch: the
+        //  refValue of every decomposed or reconstructed piece (a piece
+        //  without faces has no refValue list to map from), written as such
+        Type fixedValue_;
 
 
 public:
