@@ -514,8 +514,7 @@ Foam::scalar Foam::pressController::slope
     // compacting charge's step answers its speed mostly through the
     // compaction and the power-law friction of the step, ~0.1 F/hdot on the
     // trials (F/hdot, viscous force ~ hdot, until measured)
-    const scalar h =
-        mag(hdot) > VSMALL ? hdot : -max(1e-6*mag(hdotM_), VSMALL);
+    const scalar h = mag(hdot) > VSMALL ? hdot : -max(hdotFloor(), VSMALL);
     const scalar Sp = F/h;
     if (stepSensitivity_*Sp <= 0)
     {
@@ -535,10 +534,13 @@ Foam::scalar Foam::pressController::limitTrial
     // slower than 1e-6 of the profile speed at the switch: a charge whose
     // force creeps above maxForce at rest (the hold) would otherwise halve
     // the speed every step down to 0, where F/hdot is undefined
-    const scalar floor = 1e-6*mag(hdotM_);
     return
         sign(hdot)
-       *max(min(max(next*sign(hdot), 0.5*mag(hdot)), 2*mag(hdot)), floor);
+       *max
+        (
+            min(max(next*sign(hdot), 0.5*mag(hdot)), 2*mag(hdot)),
+            hdotFloor()
+        );
 }
 
 

@@ -262,6 +262,13 @@ private:
         //- End of the run after the switch (GREAT if none)
         scalar tEnd() const;
 
+        //- Force constraint: the slowest closing speed, 1e-6 of the
+        //  profile speed at the switch (the press at rest in the hold)
+        scalar hdotFloor() const
+        {
+            return 1e-6*mag(hdotM_);
+        }
+
         //- Force constraint: dF/dhdot of a step for force F at speed hdot
         scalar slope(const scalar F, const scalar hdot) const;
 
