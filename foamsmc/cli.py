@@ -8,6 +8,7 @@ from pathlib import Path
 
 from foamsmc import __version__, units
 from foamsmc.errors import InputError
+from foamsmc.outputs import Outputs
 
 SET_HELP = ("override a value of the card/case, validated like the file: dotted.key=value, "
             "e.g. --set friction.lambda='0 MPa s/m' (repeatable)")
@@ -29,37 +30,42 @@ def _quantity(dimension: str):
 
 
 # ---------------------------------------------------------------- fit
+def _fit(a, name: str, run) -> None:
+    """Run a fit into a temporary folder; its NAME_fit.* join the output folder at the end."""
+    out = Outputs(a.output, files=[f"{name}_fit{e}" for e in (".yaml", ".png", ".txt")],
+                  overwrite=a.overwrite)
+    with out.writing() as tmp:
+        result = run(tmp)
+    print(result.report)
+    print(f"\nwrote {a.output}/{result.name}_fit.yaml, .png, .txt")
+
+
 def cmd_fit_viscosity(a) -> None:
     from foamsmc.characterization import viscosity
-    r = viscosity.run(a.csv, a.output, paper_curve=a.paper_curve, shear_rate_0=a.shear_rate_0)
-    _done(r, a.output)
+    _fit(a, "viscosity", lambda out: viscosity.run(a.csv, out, paper_curve=a.paper_curve,
+                                                   shear_rate_0=a.shear_rate_0))
 
 
 def cmd_fit_compaction(a) -> None:
     from foamsmc.characterization import compaction
-    r = compaction.run(a.csv, a.output, reference=a.reference, p_max=a.p_max, levels=a.levels)
-    _done(r, a.output)
+    _fit(a, "compaction", lambda out: compaction.run(a.csv, out, reference=a.reference,
+                                                     p_max=a.p_max, levels=a.levels))
 
 
 def cmd_fit_friction(a) -> None:
     from foamsmc.characterization import friction
     options = {"dp_min": a.min_drop, "p_covered": a.p_covered, "v0": a.v0}
-    r = friction.run(a.csv, a.output, refine=not a.paper_method,
-                     **{k: v for k, v in options.items() if v is not None})
-    _done(r, a.output)
+    _fit(a, "friction", lambda out: friction.run(
+        a.csv, out, refine=not a.paper_method,
+        **{k: v for k, v in options.items() if v is not None}))
 
 
 def cmd_fit_thermal(a) -> None:
     from foamsmc.characterization import thermal
     options = {"rho": a.density, "cp": a.specific_heat, "TM": a.mold_temperature,
                "T0": a.initial_temperature, "H": a.height}
-    r = thermal.run(a.csv, a.output, **{k: v for k, v in options.items() if v is not None})
-    _done(r, a.output)
-
-
-def _done(result, outdir) -> None:
-    print(result.report)
-    print(f"\nwrote {outdir}/{result.name}_fit.yaml, .png, .txt")
+    _fit(a, "thermal", lambda out: thermal.run(
+        a.csv, out, **{k: v for k, v in options.items() if v is not None}))
 
 
 # ---------------------------------------------------------------- material
@@ -77,15 +83,18 @@ def cmd_oned(a) -> None:
     from foamsmc.oned import output, run
     case = load_case(a.case, a.overrides)        # everything validated before anything runs
     outdir = a.output or Path("results") / case.name / "oned"
+    out = Outputs(outdir, overwrite=a.overwrite)  # checked before the solve
     print(f"1D model of {case.name}: {case.numerics.oned.cells} cells, controller "
           f"{case.press.controller}")
     t0 = time.perf_counter()
     try:
         result = run(case, progress=not a.quiet)
     except RuntimeError as exc:
-        raise SystemExit(f"foamsmc: error: {exc}") from None
+        raise SystemExit(f"foamsmc: error: {a.case} ({case.name}): {exc}; nothing was "
+                         "written") from None
     wall = time.perf_counter() - t0
-    output.write(result, outdir, wall)
+    with out.writing() as tmp:
+        output.write(result, tmp, wall)
     print(output.summary(result, wall))
     print(f"wrote {outdir}/timeseries.csv, profiles.csv, results.png, force_breakdown.png, "
           "profiles.png, summary.txt")
@@ -98,7 +107,13 @@ def cmd_compare(a) -> None:
     if a.case:
         from foamsmc.config.case import load_case
         case = load_case(a.case, a.overrides)
-    print(compare(a.runs, a.label or None, a.output, case))
+    if a.label and len(a.label) != len(a.runs):
+        raise InputError(f"{len(a.label)} --label for {len(a.runs)} runs: give one per run, "
+                         "in order", key="--label")
+    out = Outputs(a.output, overwrite=a.overwrite)
+    with out.writing() as tmp:
+        text = compare(a.runs, a.label or None, tmp, case)
+    print(text)
     print(f"\nwrote {a.output}/compare.png and compare.csv")
 
 
@@ -117,11 +132,17 @@ def cmd_build_case(a) -> None:
 
 
 def cmd_run(a) -> None:
-    from foamsmc.foam.run import FoamRunError, run_case
+    from foamsmc.foam.run import FoamRunError, RunStopped, run_case
     try:
         r = run_case(a.dir, np=a.np, resume=a.resume, progress=not a.quiet)
     except FoamRunError as exc:
         raise SystemExit(f"foamsmc: error: {exc}") from None
+    except (KeyboardInterrupt, RunStopped) as exc:
+        what = exc if isinstance(exc, RunStopped) else "stopped by SIGINT"
+        print(f"foamsmc: run {what}: the solver and its processes were stopped; the times "
+              f"written so far are kept (foamsmc run {a.dir} --resume continues)",
+              file=sys.stderr)
+        raise SystemExit(130) from None
     switch = f", switch to force control at {r.t_switch:.3f} s" if r.t_switch is not None else ""
     print(f"smcFoam reached t = {r.time:g} s{switch} ({r.wall_time:.0f} s wall time); "
           f"next: foamsmc post {a.dir}")
@@ -140,14 +161,17 @@ def cmd_post(a) -> None:
 
 def cmd_export(a) -> None:
     from foamsmc.foam.export import export
-    for path in export(a.dir, a.format, a.output, a.time):
+    for path in export(a.dir, a.format, a.output, a.time, overwrite=a.overwrite):
         print(f"wrote {path}")
 
 
 # ---------------------------------------------------------------- report
 def cmd_report(a) -> None:
     from foamsmc.characterization.overview import characterization_report
-    characterization_report(a.data, a.output, card=a.card, overrides=a.overrides)
+    out = Outputs(a.output, overwrite=a.overwrite)
+    with out.writing() as tmp:
+        characterization_report(a.data, tmp, card=a.card, overrides=a.overrides)
+    print(f"wrote {a.output}/report.txt and its figures")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -174,6 +198,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--shear-rate-0", type=_quantity("rate"), default=0.1,
                    help="fixed transition shear rate (default 0.1 1/s)")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_fit_viscosity)
 
     p = fsub.add_parser("compaction", help="compaction EOS table from 100 %% coverage trials",
@@ -185,6 +210,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="highest pressure level (default 120 bar)")
     p.add_argument("--levels", type=int, default=20, help="number of pressure levels (default 20)")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_fit_compaction)
 
     p = fsub.add_parser("friction", help="power-law mold friction from sensor pressures",
@@ -202,6 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "by about -4 %% in lambda); the default refines against the law "
                         "averaged over each pair")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_fit_friction)
 
     p = fsub.add_parser("thermal", help="conductivity and gap conductance from thermocouples",
@@ -214,6 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--initial-temperature", help="(default '24 degC')")
     p.add_argument("--height", help="stack height H (default '11 mm')")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_fit_thermal)
 
     # material
@@ -233,6 +261,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "plots and a summary.")
     p.add_argument("case", type=Path, help="case YAML (see cases/)")
     p.add_argument("-o", "--output", type=Path, help="output folder (default results/CASE/oned)")
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     _add_set(p)
     p.set_defaults(func=cmd_oned)
@@ -248,6 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--case", type=Path, help="the case YAML, for F_max, the nominal pressure and the tool length (fill times)")
     _add_set(p)
     p.add_argument("-o", "--output", type=Path, default=Path("results/compare"))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_compare)
 
     # OpenFOAM case
@@ -290,6 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", type=Path,
                    help="file to write (default DIR/results/orientation_<time>.vtu|.inp)")
     p.add_argument("--time", help="write time folder, e.g. 0.5 (default: the latest)")
+    p.add_argument("--overwrite", action="store_true", help="replace files exported before")
     p.set_defaults(func=cmd_export)
 
     # report
@@ -300,6 +331,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--card", default="UPPH-GF-SMC")
     _add_set(p)
     p.add_argument("-o", "--output", type=Path, default=Path("results/characterization"))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_report)
     return ap
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from foamsmc.errors import InputError
+from foamsmc.history import fill_time
 from foamsmc.tables import read_csv
 
 
@@ -53,12 +54,13 @@ def metrics(fr: dict[str, np.ndarray], tool_length: float | None = None) -> dict
     if "X" in fr and np.any(np.isfinite(fr["X"])):
         X = fr["X"]
         if tool_length is not None:
-            full = np.flatnonzero(X >= tool_length - 1e-3)
-            filled = full.size > 0
-        else:
-            full = np.flatnonzero(X >= np.nanmax(X) - 1e-3)
-            filled = full.size and full[0] < len(X) - 1 and np.allclose(X[full[0]:], X[-1], atol=1e-3)
-        out["fill (s after switch)"] = float(fr["t_plot"][full[0]]) if filled else np.nan
+            tf = fill_time(fr["t_plot"], X, tool_length, 1e-3)
+        else:                       # the front reaches its farthest point and stays there
+            tf = fill_time(fr["t_plot"], X, np.nanmax(X), 1e-3)
+            if tf is not None and not (tf < fr["t_plot"][-1] and
+                                       np.allclose(X[fr["t_plot"] >= tf], X[-1], atol=1e-3)):
+                tf = None
+        out["fill (s after switch)"] = np.nan if tf is None else tf
     if np.any(np.isfinite(fr["Axx"])):
         out["final Axx"] = float(fr["Axx"][-1])
     return out

@@ -7,6 +7,7 @@ Inside foamsmc every number is SI: m, s, kg, Pa, N, W, and temperatures in K.
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import pint
@@ -61,7 +62,7 @@ def parse(text: str | float, dimension: str) -> float:
         raise ValueError(f"expected {expected}, got {text!r}")
     if isinstance(text, numbers.Real):
         if dimension == "dimensionless":
-            return float(text)
+            return _physical(float(text), text, dimension, expected)
         raise ValueError(f"expected {expected}: the unit is missing in {text!r}")
     if not isinstance(text, str):
         raise ValueError(f"expected {expected}, got {text!r}")
@@ -75,16 +76,26 @@ def parse(text: str | float, dimension: str) -> float:
     if dimension == "dimensionless":
         if not q.dimensionless:
             raise ValueError(f"expected a dimensionless number, got {text!r}")
-        return float(q.to("").magnitude)
+        return _physical(float(q.to("").magnitude), text, dimension, expected)
     if q.unitless:
         raise ValueError(f"expected {expected}: the unit is missing in {text!r}")
     if dimension == "temperature difference" and q.units == ureg.degC:
         q = ureg.Quantity(q.magnitude, "delta_degC")
     try:
-        return float(q.to(target).magnitude)
+        value = float(q.to(target).magnitude)
     except pint.DimensionalityError:
         raise ValueError(
             f"expected {expected}, got {text!r} (units of {q.dimensionality})") from None
+    return _physical(value, text, dimension, expected)
+
+
+def _physical(value: float, text, dimension: str, expected: str) -> float:
+    """``value`` if it is finite (and, for an absolute temperature, above 0 K)."""
+    if not math.isfinite(value):
+        raise ValueError(f"expected {expected}: {text!r} is not a finite number")
+    if dimension == "temperature" and value <= 0:
+        raise ValueError(f"expected {expected}: {text!r} is at or below absolute zero (0 K)")
+    return value
 
 
 def format(value: float, unit: str, digits: int = 6) -> str:

@@ -269,7 +269,8 @@ def test_post_converts_press_dat(case, built, tmp_path):
     assert float(rows[-1]["smcOut"]) == pytest.approx(0.2, abs=1e-4)
     assert (out / "results.png").is_file()
     text = (out / "summary.txt").read_text()
-    assert "0.0111 %" in text and "WARNING" not in text    # 0.2 g of 1798 g
+    assert "0.0111 %" in text and "left through the vent" not in text    # 0.2 g of 1798 g
+    assert "WARNING: the run is unfinished" in text        # a press.dat without a solver log
 
 
 def test_post_warns_about_vent_loss_and_overlays_oned(case, built, tmp_path):
@@ -291,6 +292,18 @@ def test_press_dat_errors_name_the_file(tmp_path):
     f.write_text("# t h hdot F mode smcMass smcOut\n0 0.0045 -0.001 velocity 1 0\n")
     with pytest.raises(InputError, match=r"press.dat:2: 6 values for 7 columns"):
         read_press_dat(f)
+    good = "# t h hdot F mode smcMass smcOut\n0 0.0045 -0.001 0 velocity 1 0\n"
+    for bad in ("nan", "inf", "-inf"):
+        f.write_text(good + f"0.1 0.0044 -0.001 {bad} velocity 1 0\n")
+        with pytest.raises(InputError, match=r"press.dat:3: column 'F': not a finite number"):
+            read_press_dat(f)
+    f.write_bytes(good.encode() + b"0.1 0.0044 \xff\xfe\x00\x00\n")
+    with pytest.raises(InputError, match=r"press.dat:3: not text"):
+        read_press_dat(f)
+    # a run killed while writing a line: everything before it is read
+    f.write_text(good + "0.1 0.0044 -0.001 12 velocity 1 0\n0.2 0.00")
+    with pytest.warns(UserWarning, match="incomplete last line"):
+        assert read_press_dat(f)["F"].tolist() == [0, 12]
 
 
 # --------------------------------------------------------------------------- run

@@ -25,4 +25,4 @@ def Q(dimension: str, **constraints) -> type:
 class Strict(pydantic.BaseModel):
     """Base of every card and case model: unknown keys are errors, models are immutable."""
 
-    model_config = pydantic.ConfigDict(extra="forbid", frozen=True)
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)

@@ -5,6 +5,7 @@ that name the file, the key, the line and what was expected."""
 from __future__ import annotations
 
 import copy
+import math
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -31,6 +32,21 @@ def _lines(node: yaml.Node, path: tuple = (), out: dict | None = None) -> dict[t
     return out
 
 
+def _refuse_duplicates(node: yaml.Node | None, file: str) -> None:
+    """A key given twice in one mapping is an error (PyYAML keeps the last one silently)."""
+    if isinstance(node, yaml.MappingNode):
+        seen: dict = {}
+        for k, v in node.value:
+            if k.value in seen:
+                raise InputError(f"key '{k.value}' given twice (first on line {seen[k.value]})",
+                                 file=file, line=k.start_mark.line + 1)
+            seen[k.value] = k.start_mark.line + 1
+            _refuse_duplicates(v, file)
+    elif isinstance(node, yaml.SequenceNode):
+        for v in node.value:
+            _refuse_duplicates(v, file)
+
+
 class Document:
     """A YAML mapping read from a file, with the line of every key."""
 
@@ -43,7 +59,12 @@ class Document:
         path = Path(path)
         if not path.is_file():
             raise InputError("no such file", file=str(path))
-        text = path.read_text()
+        try:
+            text = path.read_bytes().decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            line = path.read_bytes()[:exc.start].count(b"\n") + 1
+            raise InputError(f"not UTF-8 text (byte {exc.start}); a YAML file must be "
+                             "UTF-8", file=str(path), line=line) from None
         try:
             node = yaml.compose(text, Loader=yaml.SafeLoader)
             data = yaml.safe_load(text)
@@ -54,7 +75,23 @@ class Document:
         if not isinstance(data, dict):
             raise InputError("expected a YAML mapping of keys to values at the top level",
                              file=str(path))
-        return cls(data, str(path), _lines(node) if node is not None else {})
+        _refuse_duplicates(node, str(path))
+        doc = cls(data, str(path), _lines(node) if node is not None else {})
+        doc._refuse_non_finite(data, ())
+        return doc
+
+    def _refuse_non_finite(self, value: Any, loc: tuple) -> None:
+        """Every number of the document finite (YAML reads .inf and .nan as floats)."""
+        if isinstance(value, dict):
+            for k, v in value.items():
+                self._refuse_non_finite(v, loc + (k,))
+        elif isinstance(value, list):
+            for i, v in enumerate(value):
+                self._refuse_non_finite(v, loc + (i,))
+        elif isinstance(value, float) and not math.isfinite(value):
+            key = ".".join(map(str, loc))
+            raise InputError(f"{value!r} is not a finite number{self._where(loc)}",
+                             file=self.file, key=key)
 
     def line(self, loc: tuple) -> int | None:
         """Line of the deepest key of ``loc`` found in the file."""
@@ -78,17 +115,30 @@ class Document:
                 value = raw
             parts = tuple(int(p) if p.isdigit() else p for p in key.split("."))
             node = doc.data
-            for i, p in enumerate(parts[:-1]):
-                nxt = node.get(p) if isinstance(node, dict) else None
+            for i, p in enumerate(parts):
+                where = ".".join(map(str, parts[:i + 1]))
+                if isinstance(node, list):
+                    if not isinstance(p, int) or p >= len(node):
+                        raise InputError(f"--set {item}: '{where}' needs an index 0 ... "
+                                         f"{len(node) - 1} of the list", file=self.file,
+                                         key=key)
+                elif isinstance(p, int):
+                    raise InputError(f"--set {item}: '{where}': "
+                                     f"'{'.'.join(map(str, parts[:i])) or 'the file'}' is not a "
+                                     "list", file=self.file, key=key)
+                if i == len(parts) - 1:
+                    break
+                nxt = node[p] if isinstance(node, list) else node.get(p)
                 if nxt is None:
                     nxt = {}
                     node[p] = nxt
                 if not isinstance(nxt, (dict, list)):
-                    raise InputError(f"--set {key}: '{'.'.join(map(str, parts[:i + 1]))}' "
+                    raise InputError(f"--set {key}: '{where}' "
                                      f"holds a value, not a group of keys", file=self.file)
                 node = nxt
             node[parts[-1]] = value
             doc.overridden[parts] = item
+            doc._refuse_non_finite(value, parts)
         return doc
 
     def validate(self, model: type[Model], **context) -> Model:

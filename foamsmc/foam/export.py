@@ -43,19 +43,47 @@ def read_orientation(case_dir: str | Path, time: str | None = None):
 
 
 def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = None,
-           time: str | None = None) -> list[Path]:
+           time: str | None = None, overwrite: bool = False) -> list[Path]:
     """Write the orientation of ``case_dir`` (see the module docstring); returns the files.
-    ``output``: the file to write (default ``DIR/results/orientation_<time>.<ext>``)."""
-    import meshio
+    ``output``: the file to write (default ``DIR/results/orientation_<time>.<ext>``).
+    Without ``time``, a run whose latest fields are still decomposed, or that has written
+    nothing after t = 0, is refused; an unfinished run is exported with a warning."""
+    import sys
+
+    from foamsmc.foam.run import run_state
+    from foamsmc.outputs import Outputs
 
     if fmt not in FORMATS:
         raise InputError(f"unknown export format {fmt!r}; expected one of {', '.join(FORMATS)}")
+    if not (Path(case_dir) / "case.yaml").is_file():
+        raise InputError("not an smcFoam case folder of foamsmc build-case (no case.yaml)",
+                         file=str(case_dir))
+    state = run_state(case_dir)
+    if time is None:
+        if state.latest_decomposed is not None and (
+                state.latest is None or state.latest_decomposed > state.latest):
+            raise InputError(state.warnings()[-1] + " (or give --time)", file=str(case_dir))
+        if not state.latest:
+            raise InputError("the run has written no time after t = 0 (run it first: "
+                             "foamsmc run DIR; --time 0 exports the initial orientation)",
+                             file=str(case_dir))
+    for w in state.warnings():
+        print(f"foamsmc: warning: {case_dir}: {w}", file=sys.stderr)
     mesh = read_orientation(case_dir, time)
     t = f"{mesh.field_data['time'][0]:g}"
     path = Path(output) if output else Path(case_dir) / "results" / f"orientation_{t}{FORMATS[fmt]}"
     if path.suffix != FORMATS[fmt]:
         raise InputError(f"a {fmt} file ends in {FORMATS[fmt]}", file=str(path))
-    path.parent.mkdir(parents=True, exist_ok=True)
+    names = [path.name] + ([path.stem + "_orientation.csv"] if fmt == "abaqus" else [])
+    target = Outputs(path.parent, files=names, overwrite=overwrite)
+    with target.writing() as tmp:
+        _write(mesh, fmt, tmp / path.name, t)
+    return [path.parent / n for n in names]
+
+
+def _write(mesh, fmt: str, path: Path, t: str) -> None:
+    import meshio
+
     A = mesh.cell_data["A"][0]
     phi = mesh.cell_data["fiber_volume_fraction"][0]
     if fmt == "vtu":
@@ -64,7 +92,7 @@ def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = N
                                      "fiber_volume_fraction": [phi],
                                      "alpha.smc": mesh.cell_data["alpha.smc"]})
         meshio.write(path, out, file_format="vtu")
-        return [path]
+        return
     meshio.write(path, meshio.Mesh(mesh.points, mesh.cells), file_format="abaqus")
     table = path.with_name(path.stem + "_orientation.csv")
     rows = np.column_stack([np.arange(1, len(A) + 1), mesh.points[mesh.cells[0].data].mean(axis=1),
@@ -73,4 +101,3 @@ def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = N
               + ",".join(["element", *ORIENTATION_COLUMNS, "fiber_volume_fraction"]))
     np.savetxt(table, rows, delimiter=",", header=header, comments="",
                fmt=["%d"] + ["%.9g"] * 10)
-    return [path, table]

@@ -11,12 +11,14 @@ A run with bundles adds their results (foamsmc.bundles.results).
 
 from __future__ import annotations
 
+import math
+import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
 
-from foamsmc import units
+from foamsmc import history, units
 from foamsmc.errors import InputError
 
 #: Columns press.dat must have (besides p_<sensor>).
@@ -44,7 +46,19 @@ def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
     if not path.is_file():
         raise InputError("no such file: has smcFoam run? (foamsmc run DIR)", file=str(path))
     header, rows = None, []
-    for n, line in enumerate(path.read_text().splitlines(), 1):
+    content = path.read_bytes()
+    try:
+        text = content.decode()
+    except UnicodeDecodeError as exc:
+        raise InputError("not text: the file is corrupted (binary data)", file=str(path),
+                         line=content[:exc.start].count(b"\n") + 1) from None
+    lines = text.splitlines()
+    if lines and not text.endswith("\n"):
+        # the line being written when the run was killed: all before it is kept
+        warnings.warn(f"{path}:{len(lines)}: incomplete last line skipped (the run stopped "
+                      "while writing it)", stacklevel=2)
+        lines.pop()
+    for n, line in enumerate(lines, 1):
         s = line.strip()
         if not s:
             continue
@@ -71,11 +85,11 @@ def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
         if name == "mode":
             cols[name] = np.array(raw)
             continue
-        try:
-            cols[name] = np.array(raw, dtype=float)
-        except ValueError:
-            bad = next(n for n, vals in rows if not _is_number(vals[j]))
-            raise InputError(f"column '{name}': not a number", file=str(path), line=bad) from None
+        bad = next((n for n, vals in rows if not _is_number(vals[j])), None)
+        if bad is not None:
+            raise InputError(f"column '{name}': not a finite number (the run diverged, or "
+                             "the file is corrupted)", file=str(path), line=bad)
+        cols[name] = np.array(raw, dtype=float)
     last = last_line_of_each_time(cols["t"])
     return {k: v[last] for k, v in cols.items()}
 
@@ -88,8 +102,7 @@ def last_line_of_each_time(t: np.ndarray) -> np.ndarray:
 
 def _is_number(s: str) -> bool:
     try:
-        float(s)
-        return True
+        return math.isfinite(float(s))
     except ValueError:
         return False
 
@@ -125,10 +138,7 @@ def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
 
 def fill_time(data: dict[str, np.ndarray], tool_length: float) -> float | None:
     """Time (s) the flow front X first reaches the tool's end (within 1 um), None before."""
-    if "X" not in data:
-        return None
-    full = np.flatnonzero(data["X"] >= tool_length - 1e-6)
-    return float(data["t"][full[0]]) if full.size else None
+    return history.fill_time(data["t"], data["X"], tool_length, 1e-6) if "X" in data else None
 
 
 def force_hold(data: dict[str, np.ndarray], max_force: float, period: float,
@@ -229,17 +239,32 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     orientation along the strip at the last write time.  Warns (VentLossWarning) if the
     SMC lost through the vent reaches :data:`MAX_VENT_LOSS` of the initial mass.
     """
-    from foamsmc import plots
     from foamsmc.config.case import load_case
-    from foamsmc.oned import output
+    from foamsmc.foam.run import run_state
+    from foamsmc.outputs import Outputs
     d = Path(case_dir)
     if not (d / "case.yaml").is_file():
         raise InputError("no case.yaml: not a case folder built by `foamsmc build-case`",
                          file=str(d))
     case = load_case(d / "case.yaml")
     data = read_press_dat(d / "postProcessing" / "press.dat")
+    state = run_state(d)
+    for w in state.warnings():
+        print(f"foamsmc: warning: {d}: {w}", file=sys.stderr)
+    # written beside DIR/results, replacing its files only once all are written (exports stay)
+    results = Outputs(d / "results", files=[], overwrite=True)
+    with results.writing() as out:
+        _write_results(d, case, data, state, out, oned)
     out = d / "results"
-    out.mkdir(exist_ok=True)
+    if vent_loss(data) >= MAX_VENT_LOSS:
+        warnings.warn(f"{d}: {vent_loss(data) * 100:.3f} % of the SMC left through the vent "
+                      f"(limit {MAX_VENT_LOSS * 100:g} %)", VentLossWarning, stacklevel=2)
+    return out
+
+
+def _write_results(d: Path, case, data, state, out: Path, oned: bool) -> None:
+    from foamsmc import plots
+    from foamsmc.oned import output
     fr = frame(data)
     output.write_csv(out / "timeseries.csv", *output.timeseries_rows(fr))
     shown = dict(fr)
@@ -249,7 +274,7 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     plots.save(plots.results_figure(runs, case), out / "results.png")
     from foamsmc.foam import gap
     from foamsmc.foam.fields import read_cells, write_times
-    if write_times(d):                             # the last write time's orientation field
+    if [t for t in write_times(d) if float(t) > 0]:   # the last write time's orientation
         cells = read_cells(d, ("A", "alpha.smc"))
         plots.save(plots.orientation_field_figure(
             cells.centroids, cells.fields["A"], np.clip(cells.fields["alpha.smc"], 0, 1),
@@ -266,10 +291,7 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     if (d / "constant" / "bundleProperties").is_file():      # a run with bundles (issue 6)
         from foamsmc.bundles import results as bundle_results
         text += "\n" + "\n".join(bundle_results.post(d, case, data, out))
+    text += "".join(f"\n  WARNING: {w}" for w in state.warnings())
     (out / "summary.txt").write_text(text + "\n")
-    if vent_loss(data) >= MAX_VENT_LOSS:
-        warnings.warn(f"{d}: {vent_loss(data) * 100:.3f} % of the SMC left through the vent "
-                      f"(limit {MAX_VENT_LOSS * 100:g} %)", VentLossWarning, stacklevel=2)
-    return out
 
 

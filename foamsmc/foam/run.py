@@ -10,9 +10,14 @@ step raises :class:`FoamRunError` with the end of that step's log.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import math
+import os
 import re
+import signal
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -195,12 +200,73 @@ def times(case_dir: Path) -> list[float]:
                    for p in time_folders(d)})
 
 
+@dataclasses.dataclass
+class RunState:
+    """How far a case's run got: the latest time folder in the case (reconstructed) and in
+    processor0 (None: none), whether the solver's log ends as a finished run does, and
+    whether a run holds the case's lock."""
+
+    latest: float | None
+    latest_decomposed: float | None
+    finished: bool
+    running: bool
+
+    def warnings(self) -> list[str]:
+        """What a user reading the results must know (empty for a finished run)."""
+        out = []
+        if self.running:
+            out.append("a run of this case is going on: these are its results so far")
+        elif not self.finished:
+            out.append("the run is unfinished (its solver log does not end with 'End': "
+                       "stopped, failed or not started)")
+        if (self.latest_decomposed is not None
+                and (self.latest is None or self.latest_decomposed > self.latest)):
+            out.append(f"times up to {self.latest_decomposed:g} s are only in processor*/ "
+                       "(not reconstructed): foamsmc run DIR --resume finishes the run, or "
+                       "reconstructPar -newTimes in DIR")
+        return out
+
+
+def run_state(case_dir: str | Path) -> RunState:
+    d = Path(case_dir)
+    root = [float(p.name) for p in time_folders(d)]
+    dec = [float(p.name) for p in time_folders(d / "processor0")]
+    try:
+        app = _entry(d / "system" / "controlDict", "application")
+    except (InputError, OSError):
+        app = "smcFoam"
+    lines = [ln.strip() for ln in tail(d / f"log.{app}", 5).splitlines() if ln.strip()]
+    lock = d / LOCK
+    try:
+        running = _alive(int(lock.read_text().split()[0]))
+    except (OSError, ValueError, IndexError):
+        running = False
+    return RunState(max(root, default=None), max(dec, default=None),
+                    bool(lines) and lines[-1] == "End", running)
+
+
 def _case_dir(case_dir: str | Path) -> Path:
     d = Path(case_dir)
     if not (d / "Allrun").is_file() or not (d / "system" / "controlDict").is_file():
         raise InputError("not a case folder built by `foamsmc build-case` (no Allrun or "
                          "system/controlDict)", file=str(d))
+    for needed in ("system/decomposeParDict", "constant/pressProperties"):
+        if not (d / needed).is_file():
+            raise InputError(f"{needed} is missing (build the case anew: foamsmc build-case "
+                             "--overwrite)", file=str(d))
     return d
+
+
+def _number(path: Path, key: str) -> float:
+    """A top-level ``key value;`` entry that must be a finite number."""
+    raw = _entry(path, key)
+    try:
+        value = float(raw)
+    except ValueError:
+        value = float("nan")
+    if not math.isfinite(value):
+        raise InputError(f"expected a number, got {raw!r}", file=str(path), key=key)
+    return value
 
 
 def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
@@ -208,8 +274,10 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
     app = _entry(d / "system" / "controlDict", "application")
     log = d / f"log.{app}"
     offset = log.stat().st_size if log.exists() else 0    # -resume appends to the log
+    # its own process group: a signal to foamsmc stops Allrun, mpirun and the solver together
     proc = subprocess.Popen(["bash", "./Allrun", *args], cwd=d, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True, bufsize=1)
+                            stderr=subprocess.STDOUT, text=True, bufsize=1,
+                            start_new_session=True)
     said: list[str] = []
 
     def relay():
@@ -239,9 +307,8 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
         while proc.poll() is None:
             follow()
             time.sleep(0.2)
-    except KeyboardInterrupt:
-        proc.terminate()
-        proc.wait()
+    except BaseException:                 # Ctrl-C, SIGTERM (RunStopped), anything else
+        _stop_group(proc)
         raise
     reader.join()
     follow()
@@ -253,6 +320,91 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
                                f"{TAIL} lines of {d / name}:\n{tail(d / name)}")
         raise FoamRunError(f"./Allrun {' '.join(args)} failed in {d} (exit code "
                            f"{proc.returncode}):\n" + "\n".join(said[-TAIL:]))
+
+
+class RunStopped(Exception):
+    """The run was stopped by a signal (SIGINT, SIGTERM, SIGHUP)."""
+
+    def __init__(self, signum: int):
+        self.signum = signum
+        super().__init__(f"stopped by {signal.Signals(signum).name}")
+
+
+def _stop_group(proc: subprocess.Popen, grace: float = 10.0) -> None:
+    """SIGTERM to the run's whole process group (mpirun passes it to its ranks), SIGKILL
+    after ``grace`` seconds."""
+    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, None)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+@contextlib.contextmanager
+def _signals_stop_the_run():
+    """SIGTERM and SIGHUP end the run as Ctrl-C does (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum, frame):
+        raise RunStopped(signum)
+
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+LOCK = ".foamsmc-run.lock"
+
+
+@contextlib.contextmanager
+def case_lock(d: Path):
+    """One run per case folder: DIR/.foamsmc-run.lock holds the running process's id. A lock
+    whose process is gone (a run killed with SIGKILL, a crashed machine) is reported and
+    taken over."""
+    lock = d / LOCK
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            break
+        except FileExistsError:
+            try:
+                pid = int(lock.read_text().split()[0])
+            except (OSError, ValueError, IndexError):
+                pid = None
+            if pid is not None and _alive(pid):
+                raise InputError(f"a run of this case is going on (process {pid}, lock "
+                                 f"{lock}); wait for it or stop it first", file=str(d)) from None
+            print(f"foamsmc: warning: {lock} is stale (process {pid} is gone: a run that did "
+                  "not end cleanly); taking it over", file=sys.stderr)
+            lock.unlink(missing_ok=True)
+    else:
+        raise InputError(f"cannot take the lock {lock}", file=str(d))
+    with os.fdopen(fd, "w") as fh:
+        fh.write(f"{os.getpid()}\n")
+    try:
+        yield
+    finally:
+        lock.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def prepare_case(case_dir: str | Path) -> Path:
@@ -275,20 +427,30 @@ def run_case(case_dir: str | Path, np: int | None = None, resume: bool = False,
     ``numerics.foam.processors``).  ``progress``: bar (or status lines off a terminal).
     """
     d = _case_dir(case_dir)
-    if np is not None:
-        if np < 1:
-            raise InputError(f"--np must be at least 1, got {np}")
+    if np is not None and np < 1:
+        raise InputError(f"--np must be at least 1, got {np}", key="--np")
+    with case_lock(d), _signals_stop_the_run():
         dpd = d / "system" / "decomposeParDict"
-        if int(_entry(dpd, "numberOfSubdomains")) != np:
+        before = dpd.read_text()
+        if np is not None and _number(dpd, "numberOfSubdomains") != np:
             dpd.write_text(decompose_par_dict(np))
+        try:
+            return _run(d, resume, progress)
+        except BaseException:
+            # a failed or stopped run keeps its results and the case's own decomposition
+            dpd.write_text(before)
+            raise
+
+
+def _run(d: Path, resume: bool, progress: bool) -> RunResult:
     t0 = time.perf_counter()
     if not resume:
         if progress:
             print(f"meshing {d} (log.blockMesh, log.setFields)", flush=True)
         prepare_case(d)
     control = d / "system" / "controlDict"
-    end = float(_entry(control, "endTime"))
-    after = float(_entry(d / "constant" / "pressProperties", "endAfterSwitch"))
+    end = _number(control, "endTime")
+    after = _number(d / "constant" / "pressProperties", "endAfterSwitch")
     start = times(d)[-1] if resume and times(d) else 0.0
     bar = Progress(start, end, after, progress)
     if resume:

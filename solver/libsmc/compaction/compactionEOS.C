@@ -133,6 +133,32 @@ Foam::scalar Foam::compactionEOS::dStrainDp(const scalar p) const
 }
 
 
+void Foam::compactionEOS::checkRange
+(
+    const volScalarField& p,
+    const label celli
+) const
+{
+    // A strain |E| > 50 (the card's curve spans |E| < 0.5; exp overflows
+    // beyond 709) is no compaction but diverged outer iterations, which may
+    // pass through large strains and recover: stop only here, with the
+    // cause instead of a floating point exception.
+    const scalar pi = p[celli];
+    if (std::isfinite(pi) && mag(strain(pi)) <= 50)
+    {
+        return;
+    }
+    FatalErrorInFunction
+        << "the SMC's EOS pressure " << pi << " Pa (" << pi/1e5 << " bar) in cell "
+        << celli << " at " << p.mesh().C()[celli] << " m, t = "
+        << p.time().timeName() << " s, is outside the compaction EOS: "
+        << (pi < 0 ? "the SMC in tension" : "compacted beyond any density")
+        << ". The pressure-velocity iterations diverged there (try a smaller "
+        << "maxDeltaT or more outer correctors; the log above shows the "
+        << "residuals and the press's last trials)" << exit(FatalError);
+}
+
+
 void Foam::compactionEOS::correct
 (
     const volScalarField& p,
@@ -150,6 +176,7 @@ void Foam::compactionEOS::correct
         tensionModulus_ > 0 || incompressible_ ? -GREAT : 0.5*p_[1];
     forAll(p, celli)
     {
+        checkRange(p, celli);
         rho[celli] = this->rho(p[celli]);
         psi[celli] = this->psi(max(p[celli], pKink));
     }

@@ -88,6 +88,10 @@ public:
         //- Hencky strain E(p) <= 0 (p in Pa)
         scalar strain(const scalar p) const;
 
+        //- FatalError naming the cell, place and time if p[celli] is not
+        //  finite or beyond the EOS's range (diverged iterations)
+        void checkRange(const volScalarField& p, const label celli) const;
+
         //- dE/dp (1/Pa), <= 0
         scalar dStrainDp(const scalar p) const;
 
