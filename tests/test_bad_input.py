@@ -283,3 +283,17 @@ def test_a_signal_stops_the_whole_run(tmp_path, signame):
     with pytest.raises(ProcessLookupError):
         os.kill(child, 0)
     assert not (d / LOCK).exists()
+
+
+def test_run_state_tells_finished_unfinished_and_decomposed_runs(tmp_path):
+    from foamsmc.foam.run import run_state
+    d = _fake_case(tmp_path / "case", "exit 0")
+    for t in ("0", "0.5"):
+        (d / t).mkdir()
+    assert not run_state(d).finished and "unfinished" in run_state(d).warnings()[0]
+    (d / "log.smcFoam").write_text("Time = 0.5\n\nEnd\n\nFinalising parallel run\n")
+    assert run_state(d).finished and run_state(d).warnings() == []
+    (d / "processor0" / "0.75").mkdir(parents=True)
+    state = run_state(d)
+    assert (state.latest, state.latest_decomposed) == (0.5, 0.75)
+    assert "only in processor*/" in state.warnings()[0]

@@ -127,6 +127,19 @@ def test_planar_state_preservation():
     assert closures.linear(A)[2, 2, 2, 2] == pytest.approx(-3 / 35)
 
 
+def test_planar_ibof_components_equal_the_full_closure():
+    """The 1D model's planar IBOF (III = 0 written out) against the 3D tensor closure."""
+    rng = np.random.default_rng(3)
+    w, th = rng.uniform(0, 1, 500), rng.uniform(0, np.pi, 500)
+    Axx, Axy = 0.5 + (w - 0.5) * np.cos(2 * th), (w - 0.5) * np.sin(2 * th)
+    A = np.zeros((500, 3, 3))
+    A[:, 0, 0], A[:, 1, 1], A[:, 0, 1], A[:, 1, 0] = Axx, 1 - Axx, Axy, Axy
+    A4 = closures.ibof(A)
+    got = closures.ibof_planar_xx(Axx, 1 - Axx, Axy)
+    np.testing.assert_allclose(got, np.stack([A4[:, 0, 0, 0, 0], A4[:, 1, 1, 0, 0],
+                                              A4[:, 0, 1, 0, 0]], -1), atol=1e-13)
+
+
 def test_get_registry():
     assert closures.get("IBOF") is closures.ibof
     assert closures.get(closures.hybrid) is closures.hybrid

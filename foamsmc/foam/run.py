@@ -203,7 +203,8 @@ def times(case_dir: Path) -> list[float]:
 @dataclasses.dataclass
 class RunState:
     """How far a case's run got: the latest time folder in the case (reconstructed) and in
-    processor0 (None: none), whether the solver's log ends as a finished run does, and
+    processor0 (None: none), whether the solver's log ends as a finished run does (``End``
+    among its last lines), and
     whether a run holds the case's lock."""
 
     latest: float | None
@@ -242,7 +243,7 @@ def run_state(case_dir: str | Path) -> RunState:
     except (OSError, ValueError, IndexError):
         running = False
     return RunState(max(root, default=None), max(dec, default=None),
-                    bool(lines) and lines[-1] == "End", running)
+                    "End" in lines, running)   # parallel: "Finalising parallel run" after it
 
 
 def _case_dir(case_dir: str | Path) -> Path:

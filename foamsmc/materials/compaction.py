@@ -90,7 +90,7 @@ class CompactionEOS:
 
     def pressure_of_strain(self, E):
         """p(E) in Pa for Hencky strains E = ln(h/h0) = ln(rho0/rho)."""
-        p = self._p(-np.asarray(E, dtype=float))
+        p = _evaluate(self._p, -np.asarray(E, dtype=float))
         return p if p.ndim else float(p)
 
     def dpressure_dstrain(self, E):
@@ -121,3 +121,14 @@ class CompactionEOS:
             out[i] = roots.min()
         E = -x
         return E if E.ndim else float(E)
+
+
+def _evaluate(pp: PPoly, x: np.ndarray) -> np.ndarray:
+    """``pp(x)`` without scipy's per-call checks (the 1D model evaluates the EOS thousands of
+    times on small arrays); beyond the breakpoints the end pieces extend."""
+    i = np.clip(np.searchsorted(pp.x, x, side="right") - 1, 0, pp.c.shape[1] - 1)
+    d = x - pp.x[i]
+    out = pp.c[0, i]
+    for k in range(1, pp.c.shape[0]):
+        out = out * d + pp.c[k, i]
+    return out

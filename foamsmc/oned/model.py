@@ -34,7 +34,7 @@ from scipy.linalg import lapack, lu_factor, lu_solve
 
 from foamsmc.materials import friction
 from foamsmc.materials.viscosity import shear_thinning
-from foamsmc.orientation.closures import get as get_closure, ibof_xx
+from foamsmc.orientation.closures import get as get_closure, ibof_planar_xx
 
 #: Pressure scale of the residuals (Pa) and velocity scale of the unknowns (m/s).
 P_SCALE, V_SCALE = 1e5, 1e-3
@@ -93,11 +93,11 @@ class PlanarClosure:
         self.name, self.closure = name.lower(), get_closure(name)
 
     def __call__(self, A: np.ndarray) -> np.ndarray:
+        if self.name == "ibof":
+            return ibof_planar_xx(A[..., 0], A[..., 1], A[..., 2])
         T = np.zeros(A.shape[:-1] + (3, 3))
         T[..., 0, 0], T[..., 1, 1] = A[..., 0], A[..., 1]
         T[..., 0, 1] = T[..., 1, 0] = A[..., 2]
-        if self.name == "ibof":
-            return ibof_xx(T)
         A4 = self.closure(T)
         return np.stack([A4[..., 0, 0, 0, 0], A4[..., 1, 1, 0, 0], A4[..., 0, 1, 0, 0]], axis=-1)
 
@@ -154,10 +154,10 @@ class Model:
         if self.stretched:
             X = s.X + v[-1] * dt
             dx = dx_old * (X / s.X)
-            Dxx = np.diff(v) / dx
+            Dxx = (v[1:] - v[:-1]) / dx
             rho = s.rho * np.exp(-(Dxx + Dzz) * dt)
         else:
-            dx = dx_old + np.diff(v) * dt
+            dx = dx_old + (v[1:] - v[:-1]) * dt
             with np.errstate(invalid="ignore", divide="ignore"):
                 Dxx = np.log(dx / dx_old) / dt
             rho = mass / (h * dx)
@@ -207,12 +207,15 @@ class Model:
 
     # ------------------------------------------------------------------ solve
     def step(self, s: State, dt: float, eta0: float, front: float | None = None,
-             hold: float | None = None, tol: float = 1e-9, maxiter: int = 40):
+             hold: float | None = None, tol: float = 1e-6, maxiter: int = 40):
         """Solve one implicit step; returns (new state, fields, F, iterations) or None if it fails.
 
         front: None while the front flows freely, else its prescribed velocity (m/s):
         0 once the tool is filled, or the speed that lands it on the tool end in this step.
         hold: a closing speed (m/s) to keep over the step instead of the press constraint.
+        tol: on the residual scaled by P_SCALE (1e-6: 0.1 Pa against ~1e7 Pa) and, times 100,
+        on the last update scaled by V_SCALE (1e-7 m/s); switch, fill and final state agree
+        with those of tol = 1e-9 to 7 digits at half the iterations (docs/oned.md).
         """
         mass, A4 = self.masses(s), self.closure(s.A)
         v, hdot = s.v.copy(), s.hdot
@@ -223,7 +226,7 @@ class Model:
         def evaluate(v, hdot):
             R, f = self.residual(s, v, hdot, dt, eta0, mass, A4, front)
             cells = self.width * f.mold_pressure * f.dx
-            F = float(np.sum(cells))
+            F = float(cells.sum())
             g = (hdot - hold) / V_SCALE if hold is not None else self.press.constraint(s.h, hdot, F, dt)
             return R, g, cells, F, f
 
@@ -233,7 +236,7 @@ class Model:
         cache = self._jac_cache if self._jac_cache and self._jac_cache[0] == kind else None
         linear = None                  # (J, c, y2, denom) of the current Jacobian
         def sane(R, g, f):
-            return np.all(np.isfinite(R)) and np.isfinite(g) and np.all(f.dx > 0)
+            return np.isfinite(R).all() and np.isfinite(g) and (f.dx > 0).all()
 
         step_size, last, fresh = np.inf, np.inf, False
         R, g, cells, F, f = evaluate(v, hdot)
@@ -241,8 +244,8 @@ class Model:
             self._jac_cache = None
             return None
         for it in range(maxiter):
-            norm = max(np.max(np.abs(R)), abs(g))
-            if norm < tol and step_size < 1e-9:
+            norm = max(abs(R).max(), abs(g))
+            if norm < tol and step_size < 1e2 * tol:
                 break
             if cache is None or (norm > 0.25 * last and not fresh):
                 J, dF = self._jacobian(evaluate, v, hdot, R, cells)
@@ -286,7 +289,7 @@ class Model:
                 vt[1:] -= alpha * dv
                 trial = evaluate(vt, hdot - alpha * dh)
                 if sane(trial[0], trial[1], trial[4]) and \
-                        max(np.max(np.abs(trial[0])), abs(trial[1])) < norm * (1 - 1e-4 * alpha):
+                        max(abs(trial[0]).max(), abs(trial[1])) < norm * (1 - 1e-4 * alpha):
                     break
                 alpha *= 0.5
             else:
@@ -295,7 +298,7 @@ class Model:
                     return None
             v, hdot = vt, hdot - alpha * dh
             R, g, cells, F, f = trial
-            step_size = alpha * max(np.max(np.abs(dv)), abs(dh)) / V_SCALE
+            step_size = alpha * max(abs(dv).max(), abs(dh)) / V_SCALE
         else:
             self._jac_cache = None
             return None

@@ -185,26 +185,52 @@ def ibof(A):
     return _symmetrise(T)
 
 
-def _sym_outer_xx(B, C):
-    """Components (xxxx, yyxx, xyxx) of S(B (x) C) for symmetric B, C: the six pairings written out."""
-    Bxx, Byy, Bxy = B[..., 0, 0], B[..., 1, 1], B[..., 0, 1]
-    Cxx, Cyy, Cxy = C[..., 0, 0], C[..., 1, 1], C[..., 0, 1]
-    return np.stack([Bxx * Cxx, (Byy * Cxx + Bxx * Cyy + 4.0 * Bxy * Cxy) / 6.0,
-                     0.5 * (Bxy * Cxx + Bxx * Cxy)], axis=-1)
+def _ibof_planar_betas():
+    """Coefficients (8, 6) of beta_1..beta_6 as polynomials in II for III = 0 (powers 0..7):
+    beta_3, beta_4, beta_6 are the fit's II^p terms, beta_1, beta_2, beta_5 follow from them
+    as in :func:`ibof_betas`."""
+    P = np.polynomial.polynomial
+    rows = [int(np.flatnonzero((IBOF_EXPONENTS == (p, 0)).all(axis=1))[0]) for p in range(6)]
+    b3, b4, b6 = IBOF_COEFFICIENTS[rows].T
+    b1 = 3 / 5 * P.polyadd(P.polyadd([-1 / 7], P.polymul(b3, [1 / 35, 4 / 35])),
+                           -P.polyadd(P.polymul(b4, [1 / 5, -8 / 15]),
+                                      P.polymul(b6, [1 / 35, -4 / 35, 8 / 35])))
+    b2 = 6 / 7 * P.polyadd(P.polyadd([1.0], -P.polymul(b3, [1 / 5, 4 / 5])),
+                           P.polyadd(P.polymul(b4, [7 / 30, -7 / 5]),
+                                     -P.polymul(b6, [-1 / 5, 4 / 5, -8 / 5])))
+    b5 = P.polyadd(P.polyadd(-4 / 5 * b3, -7 / 5 * b4), -6 / 5 * P.polymul(b6, [1, -4 / 3]))
+    out = np.zeros((8, 6))
+    for k, c in enumerate([b1, b2, b3, b4, b5, b6]):
+        out[:len(c), k] = c
+    return out
 
 
-def ibof_xx(A):
-    """(A4_xxxx, A4_yyxx, A4_xyxx) of :func:`ibof`, shape (..., 3), without the full tensor.
+_IBOF_PLANAR_BETAS = _ibof_planar_betas()
 
-    The components the planar Jeffery equations and the 1D stresses need;
-    about ten times cheaper than ``ibof(A)`` on small batches.
+
+def ibof_planar_xx(Axx, Ayy, Axy):
+    """(A4_xxxx, A4_yyxx, A4_xyxx) of :func:`ibof` for planar states (A_zz = A_xz = A_yz = 0)
+    from the three in-plane components (arrays of any shape; stacked on a last axis): what
+    the planar Jeffery equations and the 1D model's stresses need.
+
+    A planar A has III = det A = 0, so every beta is a polynomial in II (degree 7), and the
+    six symmetrised products S(B (x) C) of :func:`ibof` reduce to the formulas below, with
+    I = (1, 1, 0), A = (a, b, c) and A.A = (s1, s2, s3) as (xx, yy, xy).
     """
-    A = _as_tensor(A)
-    A2 = A @ A
-    I = np.broadcast_to(_I, A.shape)
-    b = [bi[..., None, None] for bi in ibof_betas(A)]
-    return (_sym_outer_xx(I, b[0] * I + b[1] * A + b[3] * A2) + _sym_outer_xx(A, b[2] * A + b[4] * A2)
-            + _sym_outer_xx(A2, b[5] * A2))
+    a, b, c = (np.asarray(x, dtype=float) for x in (Axx, Ayy, Axy))
+    tr = a + b
+    II = 0.5 * (tr * tr - (a * a + b * b + 2.0 * c * c))
+    C = _IBOF_PLANAR_BETAS
+    beta = np.broadcast_to(C[7], II.shape + (6,))
+    for k in range(6, -1, -1):                     # Horner, the six polynomials at once
+        beta = beta * II[..., None] + C[k]
+    b1, b2, b3, b4, b5, b6 = np.moveaxis(beta, -1, 0)
+    s1, s2, s3 = a * a + c * c, b * b + c * c, c * tr
+    xxxx = b1 + b2 * a + b4 * s1 + b3 * a * a + b5 * a * s1 + b6 * s1 * s1
+    yyxx = b1 / 3 + (b2 * tr + b4 * (s1 + s2) + b3 * (2 * a * b + 4 * c * c)
+                     + b5 * (b * s1 + a * s2 + 4 * c * s3) + b6 * (2 * s1 * s2 + 4 * s3 * s3)) / 6
+    xyxx = 0.5 * (b2 * c + b4 * s3 + b5 * (c * s1 + a * s3)) + b3 * a * c + b6 * s1 * s3
+    return np.stack([xxxx, yyxx, xyxx], axis=-1)
 
 
 #: Registry of closures by (lower-case) name.

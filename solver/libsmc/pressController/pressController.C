@@ -304,7 +304,13 @@ Foam::pressController::pressController(const objectRegistry& obr)
     trialIndex_(-1),
     nTrials_(0),
     trialHdot_(0),
-    trialF_(0)
+    trialF_(0),
+    haveLo_(false),
+    haveHi_(false),
+    hdotLo_(0),
+    FLo_(0),
+    hdotHi_(0),
+    FHi_(0)
 {
     readParameters();
 }
@@ -555,10 +561,23 @@ Foam::scalar Foam::pressController::constrain
     {
         trialIndex_ = timeIndex;
         nTrials_ = 0;
+        haveLo_ = haveHi_ = false;
     }
     ++nTrials_;
 
     const scalar miss = F - maxForce_;
+    if (miss < 0)
+    {
+        haveLo_ = true;
+        hdotLo_ = hdot;
+        FLo_ = F;
+    }
+    else
+    {
+        haveHi_ = true;
+        hdotHi_ = hdot;
+        FHi_ = F;
+    }
     if (mag(miss) <= constraintTolerance_*maxForce_ || nTrials_ >= maxTrials_)
     {
         if (mag(miss) > constraintTolerance_*maxForce_)
@@ -583,7 +602,21 @@ Foam::scalar Foam::pressController::constrain
     trialHdot_ = hdot;
     trialF_ = F;
 
-    const scalar hdotNew = limitTrial(hdot, hdot - miss/S);
+    scalar hdotNew = limitTrial(hdot, hdot - miss/S);
+
+    // Once bracketed, stay inside: the force of a trial is only as converged
+    // as its outer iterations, and a secant through two noisy forces close
+    // together extrapolated far out (the 25 % trial diverged after a factor-2
+    // jump away from a bracket 17 % wide); regula falsi in the bracket
+    if (haveLo_ && haveHi_)
+    {
+        const scalar a = min(hdotLo_, hdotHi_), b = max(hdotLo_, hdotHi_);
+        if (hdotNew <= a || hdotNew >= b)
+        {
+            const scalar w = (maxForce_ - FLo_)/max(FHi_ - FLo_, SMALL*maxForce_);
+            hdotNew = hdotLo_ + min(max(w, 0.1), 0.9)*(hdotHi_ - hdotLo_);
+        }
+    }
 
     Info<< "Press: force constraint, F/maxForce - 1 = " << miss/maxForce_
         << " at hdot = " << hdot << ", next trial hdot = " << hdotNew

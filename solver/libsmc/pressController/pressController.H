@@ -241,6 +241,11 @@ private:
         scalar trialHdot_;
         scalar trialF_;
 
+        //- This step's trial speeds that gave a force below (Lo) and above
+        //  (Hi) maxForce: the root is between them (|F| grows with |hdot|)
+        bool haveLo_, haveHi_;
+        scalar hdotLo_, FLo_, hdotHi_, FHi_;
+
 
     // Private Member Functions
 
