@@ -279,9 +279,16 @@ def test_a_signal_stops_the_whole_run(tmp_path, signame):
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
     assert "stopped by " + signame in err and "--resume" in err
-    time.sleep(0.2)
-    with pytest.raises(ProcessLookupError):
-        os.kill(child, 0)
+    for _ in range(50):                   # gone, or a zombie its new parent has not reaped
+        try:
+            state = Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except FileNotFoundError:
+            break
+        if state == "Z":
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail(f"process {child} (state {state}) outlived the run")
     assert not (d / LOCK).exists()
 
 

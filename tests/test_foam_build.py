@@ -108,8 +108,30 @@ def test_dictionaries_hold_the_case_in_si(case, built):
     assert (T["Tmold"], T["conductance"]) == pytest.approx((418.15, 403))
     pv = parsed(built, "0/p_rgh")["boundaryField"]["vent"]
     assert (pv["type"], pv["fixedIn"]) == ("vent", "air")               # ambient for air
-    assert os.access(built / "Allrun", os.X_OK)
-    assert str(ROOT / "etc" / "openfoam.sh") in (built / "Allrun").read_text()
+    assert os.access(built / "Allrun", os.X_OK) and os.access(built / "Allclean", os.X_OK)
+    assert str(ROOT) not in (built / "Allrun").read_text()       # relocatable
+
+
+def test_a_moved_case_says_what_it_needs_and_cleans_back_to_as_built(built, tmp_path):
+    """A built case runs wherever OpenFOAM v1912 and smcFoam are on PATH: without them its
+    Allrun says so (and installs or builds nothing); Allclean undoes Allrun -prepare."""
+    import subprocess
+    d = tmp_path / "moved"
+    shutil.copytree(built, d)
+    bare = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root")}
+    r = subprocess.run(["./Allrun"], cwd=d, env=bare, capture_output=True, text=True)
+    assert r.returncode == 1 and "smcFoam is not on PATH" in r.stderr and "foamsmc run" in r.stderr
+    assert sorted(p.name for p in d.iterdir()) == sorted(p.name for p in built.iterdir())
+    r = subprocess.run(["bash", "-c", f'source "{ROOT}/etc/bashrc" && ./Allrun -prepare'],
+                       cwd=d, env=bare, capture_output=True, text=True)   # by hand
+    assert r.returncode == 0, r.stderr
+    assert (d / "constant" / "polyMesh").is_dir() and (d / "0" / "alpha.smc").is_file()
+    (d / "0.5").mkdir()
+    (d / "processor0").mkdir()
+    r = subprocess.run(["./Allclean"], cwd=d, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in d.iterdir()) == sorted(p.name for p in built.iterdir())
+    assert (d / "0" / "T").is_file() and not (d / "0" / "alpha.smc").exists()
 
 
 def test_case_copy_validates_back_to_the_same_case(case, built):

@@ -31,7 +31,7 @@ FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "syst
          "constant/g", "constant/transportProperties", "constant/thermalProperties",
          "constant/pressProperties", "constant/orientationProperties",
          "constant/compactionProperties",
-         "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "0/A", "Allrun")
+         "0/alpha.smc.orig", "0/U", "0/p_rgh", "0/T", "0/A", "Allrun", "Allclean")
 
 #: Planar isotropic orientation as OpenFOAM's symmTensor components (xx xy xz yy yz zz):
 #: the stack's plane is x-y.
@@ -366,7 +366,7 @@ def render(case: Case) -> dict[str, str]:
     sides, sides_type = mesh.sides
     margin = (g.tool_length, f.strip_width, g.stack_height)
     values = {
-        "caseName": case.name, "root": str(ROOT),
+        "caseName": case.name,
         "geometry": (f"tool {num(g.tool_length)} m, strip {num(f.strip_width)} m of the tool's "
                      f"{num(g.tool_width)} m, gap {num(g.stack_height)} m; stack to "
                      f"x = {num(g.stack_length)} m; vent above z = {num(mesh.zs[1])} m"),
@@ -436,6 +436,7 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(text)
         (tmp / "Allrun").chmod(0o755)
+        (tmp / "Allclean").chmod(0o755)
         stored = case
         if case.fibers.initial_orientation != "planar_isotropic":   # kept with the case
             shutil.copyfile(case.fibers.initial_orientation, tmp / ORIENTATION_FILE)

@@ -275,8 +275,15 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
     app = _entry(d / "system" / "controlDict", "application")
     log = d / f"log.{app}"
     offset = log.stat().st_size if log.exists() else 0    # -resume appends to the log
-    # its own process group: a signal to foamsmc stops Allrun, mpirun and the solver together
-    proc = subprocess.Popen(["bash", "./Allrun", *args], cwd=d, stdout=subprocess.PIPE,
+    # the environment of this installation (OpenFOAM, smcFoam; etc/openfoam.sh), then the case's
+    # own Allrun; its own process group: a signal to foamsmc stops Allrun, mpirun and the
+    # solver together
+    script = (f'source "{ROOT}/etc/openfoam.sh" && '
+              '{ { setup_openfoam && setup_solver; } > log.setup_openfoam 2>&1 || '
+              '{ tail -n 30 log.setup_openfoam >&2; '
+              'echo "FAILED: setup_openfoam or setup_solver (log: log.setup_openfoam)" >&2; '
+              'exit 1; }; } && exec bash ./Allrun "$@"')
+    proc = subprocess.Popen(["bash", "-c", script, "bash", *args], cwd=d, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, bufsize=1,
                             start_new_session=True)
     said: list[str] = []
