@@ -343,6 +343,14 @@ def test_log_lines_and_progress():
                  "Time = 1.6"):
         p.feed(line)
     assert (p.t, p.t_switch, p.end) == (1.6, 1.5, 9.5)
+    # the bar's total before the switch: the expected end (the 1D model's switch + 8 s), moved
+    # on when the run gets there unswitched, and replaced by the run's own switch
+    p = Progress(0.0, 60.0, 8.0, enabled=False, expected=9.3)
+    assert p.end == 9.3
+    p.feed("Time = 9.4")
+    assert p.end == pytest.approx(17.4)
+    p.feed("Press: t = 9.5, h = 0.003, hdot = -0.001, F = 4.4e6, mode = force")
+    assert (p.t_switch, p.end) == (9.5, 17.5)
 
 
 FAKE_SOLVER = r'''#!/usr/bin/env python3

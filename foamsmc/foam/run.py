@@ -99,8 +99,9 @@ class Progress:
     At the switch to force control the end becomes t_switch + endAfterSwitch."""
 
     def __init__(self, start: float, end: float, end_after_switch: float, enabled: bool,
-                 every: float = 30.0):
-        self.t, self.end, self.after = start, end, end_after_switch
+                 every: float = 30.0, expected: float | None = None):
+        self.t, self.end_time, self.after = start, end, end_after_switch
+        self.end = min(expected, end) if expected else end     # the total shown until the switch
         self.every, self._last = every, time.monotonic()
         self.press: dict = {}
         self.t_switch: float | None = None
@@ -125,7 +126,7 @@ class Progress:
 
     def _switched(self, ts: float) -> None:
         self.t_switch = ts
-        self.end = min(self.end, ts + self.after)
+        self.end = min(self.end_time, ts + self.after)
         if self.bar is not None:
             self.bar.total = self.end
 
@@ -142,6 +143,10 @@ class Progress:
 
     def _advance(self, t: float) -> None:
         self.t = t
+        if self.t_switch is None and t >= self.end < self.end_time:   # later than expected
+            self.end = min(self.end_time, t + self.after)
+            if self.bar is not None:
+                self.bar.total = self.end
         if self.bar is not None:
             if self.press:
                 self.bar.set_postfix_str(self._status(), refresh=False)
@@ -450,6 +455,19 @@ def run_case(case_dir: str | Path, np: int | None = None, resume: bool = False,
             raise
 
 
+def expected_end(d: Path, end: float, after: float) -> float:
+    """When the run will likely end: the 1D model's switch of the same case plus
+    ``after`` (a second or two of compute), else ``end`` (endTime); the progress bar's
+    total until the solver's own switch replaces it."""
+    try:
+        from foamsmc.config.case import load_case
+        from foamsmc.oned import run
+        r = run(load_case(d / "case.yaml"), progress=False)
+    except Exception:                  # any case the 1D model cannot run: endTime
+        return end
+    return min(end, r.t_switch + after) if r.t_switch is not None else end
+
+
 def _run(d: Path, resume: bool, progress: bool) -> RunResult:
     t0 = time.perf_counter()
     if not resume:
@@ -460,7 +478,8 @@ def _run(d: Path, resume: bool, progress: bool) -> RunResult:
     end = _number(control, "endTime")
     after = _number(d / "constant" / "pressProperties", "endAfterSwitch")
     start = times(d)[-1] if resume and times(d) else 0.0
-    bar = Progress(start, end, after, progress)
+    bar = Progress(start, end, after, progress,
+                   expected=expected_end(d, end, after) if progress else None)
     if resume:
         bar.switched_before(d / "postProcessing" / "press.dat")
     try:
