@@ -313,3 +313,31 @@ def test_project_physical():
     lam, Q = np.linalg.eigh(0.5 * (bad + bad.T))
     lam[lam < 0] = 0
     np.testing.assert_allclose(P[0], Q @ np.diag(lam / lam.sum()) @ Q.T, atol=1e-14)
+
+
+def test_abaqus_deck_of_known_orientations(tmp_path):
+    """The deck read back: C3D8R elements, sets by SMC fraction, local axis 1 along the main
+    principal direction of each element's A, principal values and fiber fraction per element."""
+    from foamsmc.structural.abaqus import read_deck, write_deck
+    points = np.array([[x, y, z] for z in (0, 1) for y in (0, 1) for x in (0, 1, 2)], float)
+    idx = {tuple(p): i for i, p in enumerate(points.astype(int))}
+    hexes = np.array([[idx[(x, 0, 0)], idx[(x + 1, 0, 0)], idx[(x + 1, 1, 0)], idx[(x, 1, 0)],
+                       idx[(x, 0, 1)], idx[(x + 1, 0, 1)], idx[(x + 1, 1, 1)], idx[(x, 1, 1)]]
+                      for x in (0, 1)])
+    th = np.deg2rad(30)
+    e1 = np.array([np.cos(th), np.sin(th), 0])
+    A0 = 0.8 * np.outer(e1, e1) + 0.2 * np.outer([-e1[1], e1[0], 0], [-e1[1], e1[0], 0])
+    A = np.stack([A0, np.diag([0.5, 0.5, 0.0])])
+    write_deck(tmp_path / "d.inp", points, hexes, A, np.array([0.23, 0.0]), np.array([1.0, 0.0]),
+               "test")
+    deck = read_deck(tmp_path / "d.inp")
+    assert len(deck["*NODE"]) == 12 and len(deck["*ELEMENT, TYPE=C3D8R, ELSET=ALL"]) == 2
+    assert deck["*ELSET, ELSET=SMC"] == [["1"]] and deck["*ELSET, ELSET=AIR"] == [["2"]]
+    axes = deck["*DISTRIBUTION, NAME=FIBER_AXES, LOCATION=ELEMENT, TABLE=FIBER_AXES_TABLE"]
+    assert axes[0][0] == "" and [r[0] for r in axes[1:]] == ["1"]          # default, then SMC
+    a = np.array(axes[1][1:4], float)
+    assert abs(a @ e1) == pytest.approx(1, abs=1e-9)                        # axis 1: the fibers
+    state = deck["*DISTRIBUTION, NAME=FIBER_STATE, LOCATION=ELEMENT, TABLE=FIBER_STATE_TABLE"]
+    assert np.array(state[1][1:], float) == pytest.approx([0.8, 0.2, 0.0, 0.23], abs=1e-9)
+    assert "*ORIENTATION, NAME=FIBERS, DEFINITION=COORDINATES" in deck
+    assert "*SOLID SECTION, ELSET=SMC, MATERIAL=SMC, ORIENTATION=FIBERS" in deck

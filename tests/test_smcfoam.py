@@ -349,8 +349,15 @@ def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
     assert vtu.points[:, 2].max() == pytest.approx(press(d)["h"][-1], rel=1e-6)   # moved mesh
 
     assert main(["export", str(d), "--format", "abaqus", "-o", str(tmp_path / "a.inp")]) == 0
-    inp = meshio.read(tmp_path / "a.inp")
-    assert inp.cells[0].type == "hexahedron" and (inp.cells[0].data == vtu.cells[0].data).all()
+    from foamsmc.structural.abaqus import principal_axes, read_deck
+    deck = read_deck(tmp_path / "a.inp")
+    elements = np.array(deck["*ELEMENT, TYPE=C3D8R, ELSET=ALL"], dtype=int)
+    assert (elements[:, 1:] - 1 == vtu.cells[0].data).all()         # the same cells, C3D8R
+    axes = {int(r[0]): np.array(r[1:4], dtype=float)
+            for r in deck["*DISTRIBUTION, NAME=FIBER_AXES, LOCATION=ELEMENT, TABLE=FIBER_AXES_TABLE"][1:]}
+    k = max(axes, key=lambda e: A[e - 1, 0, 0])                      # the most aligned cell
+    assert abs(axes[k] @ principal_axes(A[k - 1:k])[1][0, :, 0]) == pytest.approx(1, abs=1e-8)
+    assert abs(axes[k][0]) > 0.9                                      # stretched along x
     table = np.loadtxt(tmp_path / "a_orientation.csv", delimiter=",", skiprows=2)
     assert table[:, 0].tolist() == list(range(1, 241))              # element labels
     assert table[:, 4] == pytest.approx(A_file[:, 0], abs=1e-6)     # A11

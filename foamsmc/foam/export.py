@@ -8,10 +8,12 @@ The cells of the smcFoam mesh at the chosen write time (the moved mesh, SI metre
   cell (0 in the air),
 - ``alpha.smc``: the SMC fraction.
 
-Formats (meshio): ``vtu`` (one file, the tensor as 9 components, row by row: ParaView shows it
-as a tensor) and ``abaqus`` (the mesh as ``.inp``, element labels 1..n in cell order, and
-``<name>_orientation.csv`` with one row per element label: centroid, the six independent
-components of A and the fiber volume fraction). The cells come from foamsmc.foam.fields (the
+Formats: ``vtu`` (meshio; one file, the tensor as 9 components, row by row: ParaView shows it
+as a tensor) and ``abaqus`` (an input deck of C3D8R elements, labels 1..n in cell order, with
+the local material axes from A's principal directions and A's principal values and the fiber
+volume fraction per element: foamsmc.structural.abaqus; and ``<name>_orientation.csv`` with one
+row per element label: centroid, the six independent components of A and the fiber volume
+fraction). The cells come from foamsmc.foam.fields (the
 mesh through VTK's OpenFOAM reader, the ASCII fields smcFoam writes from their files).
 """
 
@@ -93,7 +95,9 @@ def _write(mesh, fmt: str, path: Path, t: str) -> None:
                                      "alpha.smc": mesh.cell_data["alpha.smc"]})
         meshio.write(path, out, file_format="vtu")
         return
-    meshio.write(path, meshio.Mesh(mesh.points, mesh.cells), file_format="abaqus")
+    from foamsmc.structural.abaqus import write_deck
+    write_deck(path, mesh.points, mesh.cells[0].data, A, phi, mesh.cell_data["alpha.smc"][0],
+               f"fiber orientation at t = {t} s")
     table = path.with_name(path.stem + "_orientation.csv")
     rows = np.column_stack([np.arange(1, len(A) + 1), mesh.points[mesh.cells[0].data].mean(axis=1),
                             *[A[:, i, j] for i, j in ORIENTATION_COMPONENTS], phi])
