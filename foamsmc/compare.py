@@ -14,7 +14,6 @@ import numpy as np
 
 from foamsmc.errors import InputError
 from foamsmc.history import fill_time
-from foamsmc.tables import read_csv
 
 
 def find_timeseries(path: str | Path) -> Path:
@@ -29,8 +28,8 @@ def find_timeseries(path: str | Path) -> Path:
 
 def load_frame(path: str | Path) -> dict[str, np.ndarray]:
     """A run's timeseries as a frame (see foamsmc.oned.output.frame), ``t_plot`` added."""
-    f = find_timeseries(path)
-    fr = read_csv(f, ["t", "F"], text_columns=("mode",), empty_as_nan=True)
+    from foamsmc.oned.output import read_timeseries
+    fr = read_timeseries(find_timeseries(path))
     t = fr["t"]
     rel = fr.get("t_rel")
     if rel is not None and np.any(np.isfinite(rel)):

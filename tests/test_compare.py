@@ -53,8 +53,8 @@ def test_differences_against_a_shifted_copy(oned_run, tmp_path):
     _, d = oned_run
 
     def shift(row):
-        row["F"] = f"{float(row['F']) + 10.0:.4f}"
-        row["p_P1"] = f"{float(row['p_P1']) + 2.0:.5f}"
+        row["F_kN"] = f"{float(row['F_kN']) + 10.0:.4f}"
+        row["p_P1_bar"] = f"{float(row['p_P1_bar']) + 2.0:.5f}"
 
     copy_run(d, tmp_path, shift)
     text = compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
@@ -70,7 +70,7 @@ def test_a_run_that_never_switched_is_aligned_from_contact(oned_run, tmp_path):
     with its switch times removed differs from itself by nothing. Its label, with a comma,
     stands whole in the text and in compare.csv."""
     _, d = oned_run
-    copy_run(d, tmp_path, lambda row: row.update(t_rel=""))
+    copy_run(d, tmp_path, lambda row: row.update(t_rel_s=""))
     label = "smcFoam + bundles, contact 1000 N/m"
     text = compare([d, tmp_path], ["a", label], tmp_path / "cmp")
     assert label in text.splitlines()[0]                       # labels are not cut
@@ -86,3 +86,20 @@ def test_missing_or_bad_timeseries(tmp_path):
     (tmp_path / "timeseries.csv").write_text("t,F\n0,1\n1,x\n")
     with pytest.raises(InputError, match=r"timeseries.csv:3.*'F'"):
         load_frame(tmp_path)
+
+
+def test_runs_written_before_the_units_headers_still_compare(oned_run, tmp_path):
+    """timeseries.csv of older runs has plain keys (F, p_P1, t_rel): read the same."""
+    from foamsmc.oned.output import column_key
+    _, d = oned_run
+    rows = list(csv.DictReader((d / "timeseries.csv").open()))
+    with (tmp_path / "timeseries.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow([column_key(k) for k in rows[0]])
+        w.writerows(r.values() for r in rows)
+    assert "F" in (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
+    compare([d, tmp_path], ["new", "old"], tmp_path / "cmp")
+    table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
+    assert float(table[1]["RMS dF"]) == pytest.approx(0.0, abs=1e-9)
+    assert table[1]["switch (s after contact)"] == table[0]["switch (s after contact)"]
+

@@ -19,6 +19,7 @@ from foamsmc.foam import build_case, post_case, run_case
 from foamsmc.foam.build import Mesh, stack_temperature
 from foamsmc.foam.fields import read_internal_field
 from foamsmc.foam.post import VentLossWarning, read_press_dat
+from foamsmc.oned.output import column_key as output_key
 from foamsmc.foam.run import FoamRunError, Progress, foam_command, parse_line, prepare_case
 from foamsmc.materials import thermal
 from foamsmc.oned.temperature import ChargeTemperature
@@ -274,8 +275,9 @@ def test_post_converts_press_dat(case, built, tmp_path):
     syn = _press_dat(d / "postProcessing/press.dat", case, repeat_from=2.5)
     out = post_case(d, oned=False)
     header, rows = _rows(out / "timeseries.csv")
-    assert header == ["t", "t_rel", "h", "hdot", "F", "mode"] + \
-        [f"p_{n}" for n in case.geometry.sensors] + ["smcMass", "smcOut"]
+    assert header == ["t_s", "t_rel_s", "h_mm", "hdot_mm_per_s", "F_kN", "mode"] + \
+        [f"p_{n}_bar" for n in case.geometry.sensors] + ["smcMass_g", "smcOut_g"]
+    rows = [{output_key(k): v for k, v in r.items()} for r in rows]
     assert len(rows) == len(syn["t"])                  # the repeated times are merged
     F = np.array([float(r["F"]) for r in rows])
     assert F == pytest.approx(syn["F"] / 1e3, abs=1e-4)          # kN

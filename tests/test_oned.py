@@ -146,8 +146,9 @@ def test_press_rheometer_75_with_the_thickness_averaged_viscosity():
 def test_timeseries_columns(pr75, tmp_path):
     output.write(pr75, tmp_path)
     header = (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
-    for col in ["t", "t_rel", "h", "hdot", "F", "X", "mode", "T_avg", "p_P1", "p_P9",
-                "Axx", "Ayy", "Axy", "F_compaction", "F_fiber", "F_friction"]:
+    for col in ["t_s", "t_rel_s", "h_mm", "hdot_mm_per_s", "F_kN", "X_mm", "mode", "T_avg_degC",
+                "p_P1_bar", "p_P9_bar", "Axx", "Ayy", "Axy", "F_compaction_kN", "F_fiber_kN",
+                "F_friction_kN"]:
         assert col in header
     fr = output.frame(pr75)
     # the two force decompositions add up to the force
@@ -156,8 +157,10 @@ def test_timeseries_columns(pr75, tmp_path):
     # the CSV holds the same numbers
     import csv
     rows = list(csv.DictReader((tmp_path / "timeseries.csv").open()))
-    assert float(rows[-1]["F"]) == pytest.approx(fr["F"][-1], abs=1e-4)
-    assert rows[0]["t_rel"] == "" and float(rows[-1]["t_rel"]) > 4.9
+    assert float(rows[-1]["F_kN"]) == pytest.approx(fr["F"][-1], abs=1e-4)
+    assert rows[0]["t_rel_s"] == "" and float(rows[-1]["t_rel_s"]) > 4.9
+    back = output.read_timeseries(tmp_path / "timeseries.csv")         # read back by key
+    assert back["F"] == pytest.approx(fr["F"], abs=1e-4) and list(back["mode"]) == list(fr["mode"])
     assert "switch to force control" in output.summary(pr75)
 
 

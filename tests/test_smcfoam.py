@@ -77,8 +77,9 @@ def press(d: Path) -> dict[str, np.ndarray]:
 
 
 def rows(path: Path) -> dict[str, np.ndarray]:
-    """A timeseries.csv (t_rel is empty before the switch)."""
-    return read_csv(path, text_columns=("mode",), empty_as_nan=True)
+    """A timeseries.csv by column key (t_rel is empty before the switch)."""
+    from foamsmc.oned.output import read_timeseries
+    return read_timeseries(path)
 
 
 def friction_exact(case, h, hdot, x):

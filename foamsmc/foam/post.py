@@ -27,9 +27,9 @@ REQUIRED = ("t", "h", "hdot", "F", "mode", "smcMass", "smcOut")
 #: Largest acceptable SMC mass through the vent, relative to the initial mass.
 MAX_VENT_LOSS = 1e-3
 
-#: press.dat column -> (timeseries.csv unit, or None: dimensionless), in CSV order.
-UNITS = {"h": "mm", "hdot": "mm/s", "F": "kN", "X": "mm", "T_avg": "degC",
-         "Axx": None, "Ayy": None, "Axy": None}
+#: press.dat columns that timeseries.csv carries (in engineers' units, foamsmc.oned.output's),
+#: in CSV order; the sensors p_<name> and the masses follow.
+COLUMNS = ("h", "hdot", "F", "X", "T_avg", "Axx", "Ayy", "Axy")
 
 
 class VentLossWarning(UserWarning):
@@ -121,15 +121,12 @@ def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     fr = {"t": t, "t_rel": np.where(t >= ts, t - ts, np.nan) if ts is not None
           else np.full_like(t, np.nan)}
     fr["t_plot"] = t - (ts or 0.0)
-    for key, unit in UNITS.items():
-        if key in data:
-            fr[key] = units.to(data[key], unit) if unit else data[key]
-    fr["mode"] = data["mode"]
-    for key in data:
-        if key.startswith("p_"):
-            fr[key] = units.to(data[key], "bar")
-    fr["smcMass"] = units.to(data["smcMass"], "g")
-    fr["smcOut"] = units.to(data["smcOut"], "g")
+    from foamsmc.oned.output import unit_of
+    keys = [k for k in COLUMNS if k in data] + ["mode"] \
+        + [k for k in data if k.startswith("p_")] + ["smcMass", "smcOut"]
+    for key in keys:
+        unit = unit_of(key) if key != "mode" else None
+        fr[key] = units.to(data[key], unit) if unit else data[key]
     # CSV order: the 1D model's, then the masses
     order = ["t", "t_rel", "t_plot", "h", "hdot", "F", "X", "mode", "T_avg"]
     keys = [k for k in order if k in fr] + [k for k in fr if k not in order]
