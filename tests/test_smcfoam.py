@@ -213,6 +213,49 @@ def test_resume_after_the_switch_continues_the_run(tmp_path):
     assert errF < 3e-3 and errh < 1e-7
 
 
+def test_a_parallel_run_resumes_on_any_rank_count_and_decomposition(tmp_path):
+    """A 2-rank run stopped at 20 ms, reconstructed, resumed serially, on 3 ranks (more than
+    the machine's cores: Allrun's mpirun oversubscribes) and on 2 ranks split 1:9 by hand
+    (decomposition method manual): each continues the uninterrupted serial run within the
+    serial-vs-parallel tolerance (0.5 %). libsmc's conditions (the vent, the mold friction)
+    are decomposed and reconstructed as themselves (controlDict libs)."""
+    overrides = [*NO_FIBERS, "output.max_time=40 ms", "numerics.foam.write_interval=10 ms"]
+    whole = tmp_path / "whole"
+    build_case(tiny(*overrides), whole)
+    run_case(whole, progress=False)
+    a = press(whole)
+    part = tmp_path / "part"
+    build_case(tiny(*overrides[:-2], "output.max_time=20 ms", "numerics.foam.write_interval=10 ms",
+                    "numerics.foam.processors=2"), part)
+    run_case(part, progress=False)
+    cd = part / "system" / "controlDict"
+    cd.write_text(cd.read_text().replace("endTime         0.02;", "endTime         0.04;"))
+    n_cells = 240
+    for name, np_, manual in (("serial", 1, False), ("three", 3, False), ("lopsided", 2, True)):
+        d = tmp_path / name
+        shutil.copytree(part, d)
+        if manual:
+            for p in d.glob("processor*"):
+                shutil.rmtree(p)
+            owner = [0] * (n_cells // 10) + [1] * (n_cells - n_cells // 10)
+            (d / "constant" / "cellDecomposition").write_text(
+                "FoamFile { version 2.0; format ascii; class labelList; object "
+                "cellDecomposition; }\n" + f"{n_cells}\n(\n" + "\n".join(map(str, owner)) + "\n)\n")
+            dpd = d / "system" / "decomposeParDict"
+            dpd.write_text("FoamFile { version 2.0; format ascii; class dictionary; object "
+                           "decomposeParDict; }\nnumberOfSubdomains 2;\nmethod manual;\n"
+                           "coeffs { dataFile \"cellDecomposition\"; }\n")
+        run_case(d, np=None if manual else np_, resume=True, progress=False)
+        b = press(d)
+        late = a["t"] > 0.02 + 1e-9
+        errF = np.abs(np.interp(a["t"][late], b["t"], b["F"]) / a["F"][late] - 1).max()
+        errp = max(np.abs(np.interp(a["t"][late], b["t"], b[k]) / a[k][late] - 1).max()
+                   for k in a if k.startswith("p_"))
+        print(f"\nresumed {name} at 20 ms against the whole serial run: force {errF:.2e}, "
+              f"sensors {errp:.2e}")
+        assert b["t"][-1] == pytest.approx(0.04) and errF < 0.005 and errp < 0.005, name
+
+
 @pytest.fixture(scope="module")
 def elongation_run(tmp_path_factory):
     """The frictionless squeeze to a = 1.8 at 20 mm/s (6.1; export)."""

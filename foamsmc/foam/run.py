@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import math
 import os
 import re
 import signal
@@ -23,6 +22,7 @@ import time
 from pathlib import Path
 
 from foamsmc.errors import InputError
+from foamsmc.foam import dictionary
 from foamsmc.foam.build import ROOT, decompose_par_dict
 
 #: Lines of a failing step's log shown in the error.
@@ -178,14 +178,6 @@ class Progress:
             self.bar.close()
 
 
-def _entry(path: Path, key: str) -> str:
-    """The value of a top-level ``key value;`` entry of an OpenFOAM dictionary."""
-    m = re.search(rf"^\s*{key}\s+([^;]+);", path.read_text(), re.M)
-    if not m:
-        raise InputError(f"no '{key}' entry", file=str(path))
-    return m.group(1).strip()
-
-
 def time_folders(folder: Path) -> list[Path]:
     """The time folders in ``folder`` (names that are numbers), sorted by time."""
     found = []
@@ -238,7 +230,7 @@ def run_state(case_dir: str | Path) -> RunState:
     root = [float(p.name) for p in time_folders(d)]
     dec = [float(p.name) for p in time_folders(d / "processor0")]
     try:
-        app = _entry(d / "system" / "controlDict", "application")
+        app = dictionary.entry(d / "system" / "controlDict", "application")
     except (InputError, OSError):
         app = "smcFoam"
     lines = [ln.strip() for ln in tail(d / f"log.{app}", 5).splitlines() if ln.strip()]
@@ -263,21 +255,10 @@ def _case_dir(case_dir: str | Path) -> Path:
     return d
 
 
-def _number(path: Path, key: str) -> float:
-    """A top-level ``key value;`` entry that must be a finite number."""
-    raw = _entry(path, key)
-    try:
-        value = float(raw)
-    except ValueError:
-        value = float("nan")
-    if not math.isfinite(value):
-        raise InputError(f"expected a number, got {raw!r}", file=str(path), key=key)
-    return value
-
 
 def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
     """./Allrun ARGS in ``d``; follow the solver log into ``progress``; raise on failure."""
-    app = _entry(d / "system" / "controlDict", "application")
+    app = dictionary.entry(d / "system" / "controlDict", "application")
     log = d / f"log.{app}"
     offset = log.stat().st_size if log.exists() else 0    # -resume appends to the log
     # the environment of this installation (OpenFOAM, smcFoam; etc/openfoam.sh), then the case's
@@ -445,7 +426,7 @@ def run_case(case_dir: str | Path, np: int | None = None, resume: bool = False,
     with case_lock(d), _signals_stop_the_run():
         dpd = d / "system" / "decomposeParDict"
         before = dpd.read_text()
-        if np is not None and _number(dpd, "numberOfSubdomains") != np:
+        if np is not None and dictionary.number(dpd, "numberOfSubdomains") != np:
             dpd.write_text(decompose_par_dict(np))
         try:
             return _run(d, resume, progress)
@@ -475,8 +456,8 @@ def _run(d: Path, resume: bool, progress: bool) -> RunResult:
             print(f"meshing {d} (log.blockMesh, log.setFields)", flush=True)
         prepare_case(d)
     control = d / "system" / "controlDict"
-    end = _number(control, "endTime")
-    after = _number(d / "constant" / "pressProperties", "endAfterSwitch")
+    end = dictionary.number(control, "endTime")
+    after = dictionary.number(d / "constant" / "pressProperties", "endAfterSwitch")
     start = times(d)[-1] if resume and times(d) else 0.0
     bar = Progress(start, end, after, progress,
                    expected=expected_end(d, end, after) if progress else None)

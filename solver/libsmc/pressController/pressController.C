@@ -516,17 +516,20 @@ Foam::scalar Foam::pressController::slope
     const scalar hdot
 ) const
 {
-    // The measured dF/dhdot of a step, within 1e-2 to 1 times F/hdot: a
+    // The measured dF/dhdot of a step, within 0.1 to 1 times F/hdot: a
     // compacting charge's step answers its speed mostly through the
-    // compaction and the power-law friction of the step, ~0.1 F/hdot on the
-    // trials (F/hdot, viscous force ~ hdot, until measured)
+    // compaction and the power-law friction of the step, 0.1-0.3 F/hdot on
+    // the trials (F/hdot, viscous force ~ hdot, until measured). A secant
+    // through two forces of unconverged outer iterations can come out far
+    // smaller: with a floor of 1e-2 F/hdot a 1.2 % miss halved the speed and
+    // the step ended 11 % below maxForce (75 % trial)
     const scalar h = mag(hdot) > VSMALL ? hdot : -max(hdotFloor(), VSMALL);
     const scalar Sp = F/h;
     if (stepSensitivity_*Sp <= 0)
     {
         return Sp;
     }
-    return sign(Sp)*min(max(mag(stepSensitivity_), 1e-2*mag(Sp)), mag(Sp));
+    return sign(Sp)*min(max(mag(stepSensitivity_), 0.1*mag(Sp)), mag(Sp));
 }
 
 
