@@ -506,3 +506,14 @@ def test_fill_time_and_force_hold_of_a_press_history():
     assert hold["rms"] == pytest.approx(np.sqrt(np.mean(e ** 2)))
     assert hold["hdot_sign_changes"] == 0
     assert force_hold({**data, "mode": np.full(t.size, "velocity")}, 1000.0, 0.01) is None
+
+
+def test_post_says_when_dictionaries_were_edited_after_build_case(case, built, tmp_path):
+    d = tmp_path / "edited"
+    shutil.copytree(built, d)
+    _press_dat(d / "postProcessing/press.dat", case)
+    assert "differ from what case.yaml" not in (post_case(d, oned=False) / "summary.txt").read_text()
+    f = d / "system" / "fvSolution"
+    f.write_text(f.read_text().replace("nOuterCorrectors", "nOuterCorrectors 3; //", 1))
+    text = (post_case(d, oned=False) / "summary.txt").read_text()
+    assert "system/fvSolution differ from what case.yaml gives" in text

@@ -357,6 +357,27 @@ def fiber_stress_ratio(case: Case) -> float:
     return case.material.fibers.eta2_ratio
 
 
+#: Files a user may edit or a run rewrites (Allrun sets startFrom, run --np the decomposition)
+#: and that edited differ from case.yaml harmlessly; the others must match it.
+EDITABLE = ("system/decomposeParDict", "Allrun", "Allclean", "0/alpha.smc.orig")
+
+
+def edited_files(case_dir: str | Path, case: Case) -> list[str]:
+    """The case's dictionaries that no longer are what its case.yaml gives (edited by hand
+    after build-case): post's summary and 1D overlay describe case.yaml, not them."""
+    import re
+    d = Path(case_dir)
+    start = re.compile(r"^startFrom\s+\w+;.*$", re.M)
+    out = []
+    for name, text in render(case).items():
+        f = d / name
+        if name in EDITABLE or name.startswith("0/") or not f.is_file():
+            continue
+        if start.sub("", f.read_text()) != start.sub("", text):
+            out.append(name)
+    return out
+
+
 def render(case: Case) -> dict[str, str]:
     """Text of every file of the case (relative path -> text), nothing written."""
     _check_case(case)

@@ -246,6 +246,12 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     case = load_case(d / "case.yaml")
     data = read_press_dat(d / "postProcessing" / "press.dat")
     state = run_state(d)
+    from foamsmc.foam.build import edited_files
+    edited = edited_files(d, case)
+    if edited:
+        state.notes.append(f"{', '.join(edited)} differ from what case.yaml gives (edited "
+                           "after build-case?): the summary and the 1D overlay describe "
+                           "case.yaml")
     for w in state.warnings():
         print(f"foamsmc: warning: {d}: {w}", file=sys.stderr)
     # written beside DIR/results, replacing its files only once all are written (exports stay)

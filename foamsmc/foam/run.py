@@ -208,10 +208,11 @@ class RunState:
     latest_decomposed: float | None
     finished: bool
     running: bool
+    notes: list[str] = dataclasses.field(default_factory=list)   # further warnings
 
     def warnings(self) -> list[str]:
         """What a user reading the results must know (empty for a finished run)."""
-        out = []
+        out = list(self.notes)
         if self.running:
             out.append("a run of this case is going on: these are its results so far")
         elif not self.finished:
