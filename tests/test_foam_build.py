@@ -16,7 +16,7 @@ from foamsmc.cli import main
 from foamsmc.config.case import load_case
 from foamsmc.errors import InputError
 from foamsmc.foam import build_case, post_case, run_case
-from foamsmc.foam.build import Mesh, stack_temperature
+from foamsmc.foam.build import Mesh, stack_temperature, stack_temperature_slabs
 from foamsmc.foam.fields import read_internal_field
 from foamsmc.foam.post import VentLossWarning, read_press_dat
 from foamsmc.oned.output import column_key as output_key
@@ -182,7 +182,7 @@ def test_mesh_stack_and_temperature(case, meshed):
     in_stack = C[:, 0] < g.stack_length
     assert in_stack.sum() == 12 * 4
     want = np.where(in_stack, np.interp(C[:, 2], z_slab, profile), case.process.initial_temperature)
-    assert T == pytest.approx(want, abs=1e-8)
+    assert T == pytest.approx(want, abs=1e-6)           # setFields writes 10 digits
     # and the physics: the exact pre-heating solution (paper section 2.1) to 0.1 K
     th = case.material.thermal
     exact = thermal.robin_slab_series(C[in_stack, 2], case.process.preheat_time, g.stack_height,
@@ -192,6 +192,31 @@ def test_mesh_stack_and_temperature(case, meshed):
     assert T[in_stack] == pytest.approx(exact, abs=0.1)
     T_layers = stack_temperature(case)
     assert T_layers[0] > T_layers[-1] > case.process.initial_temperature
+
+
+def test_a_mesh_refined_by_hand_gets_the_stack_and_its_temperature(case, built, tmp_path):
+    """blockMeshDict's cell counts doubled after build-case: Allrun -prepare still sets the
+    stack (setFields' box) and its pre-heated profile (one box per slab of the conduction
+    grid) on the finer mesh, from the cells' centres."""
+    d = tmp_path / "refined"
+    shutil.copytree(built, d)
+    bmd = d / "system" / "blockMeshDict"
+    bmd.write_text(re.sub(r"\((\d+) 1 (\d+)\) simpleGrading",
+                          lambda m: f"({2 * int(m[1])} 1 {2 * int(m[2])}) simpleGrading",
+                          bmd.read_text()))
+    prepare_case(d)
+    foam_command(["postProcess", "-func", "writeCellCentres", "-time", "0"], d, "log.C")
+    C = read_internal_field(d / "0/C")
+    T = read_internal_field(d / "0/T")
+    alpha = read_internal_field(d / "0/alpha.smc")
+    g = case.geometry
+    assert len(C) == len(T) == 4 * 16 * 4                  # twice the cells each way
+    in_stack = C[:, 0] < g.stack_length
+    assert (alpha[in_stack] == 1).all() and (alpha[~in_stack] == 0).all()
+    z, profile = stack_temperature_slabs(case)
+    k = np.clip(np.searchsorted(z, C[:, 2]) - 1, 0, len(profile) - 1)
+    assert T[in_stack] == pytest.approx(profile[k[in_stack]], abs=1e-6)
+    assert T[~in_stack] == pytest.approx(case.process.initial_temperature)
 
 
 # --------------------------------------------------------------------------- bad input

@@ -3,8 +3,10 @@
 Every file comes from a text template in templates/ (placeholders ``@name``, so OpenFOAM's
 and the shell's ``$`` stay as they are) filled with the case's values in SI; what the files
 hold is the contract of docs/foam_case_contract.md.  The mesh is block-structured and
-known here exactly (:class:`Mesh`), so the initial temperature is written per cell without
-running blockMesh first; :func:`check_cell_centres` compares it with OpenFOAM's cell centres.
+known here exactly (:class:`Mesh`); initial fields that depend on position are set by
+setFields from the mesh's cell centres (the stack and its temperature profile), so a mesh
+refined by hand still gets them. Only an orientation file is written per cell (0/A, for the
+case's own mesh): :func:`check_cell_centres` then compares the cells with OpenFOAM's.
 """
 
 from __future__ import annotations
@@ -221,22 +223,24 @@ def stack_temperature(case: Case) -> np.ndarray:
     cell centre then lies at each layer centre z_k = (k + 1/2) h0 / cells_z.
     """
     nz = case.numerics.foam.cells_z
+    _, profile = stack_temperature_slabs(case)
+    r = len(profile) // nz
+    return profile[np.arange(nz) * r + r // 2]
+
+
+def stack_temperature_slabs(case: Case) -> tuple[np.ndarray, np.ndarray]:
+    """The pre-heated stack's profile on its slab grid (see :func:`stack_temperature`):
+    the slab faces z (m, r * cells_z + 1 of them) and each slab's temperature (K). setFields
+    gives a cell the value of the slab its centre lies in, on any mesh of the gap; on the
+    case's own mesh every layer centre is a slab centre."""
+    nz = case.numerics.foam.cells_z
     r = max(1, -(-case.numerics.oned.thickness_cells // nz))
     r += 1 - r % 2
     oned = case.numerics.oned.model_copy(update={"temperature": "conduction",
                                                  "thickness_cells": r * nz})
     fine = case.model_copy(update={"numerics": case.numerics.model_copy(update={"oned": oned})})
     profile = ChargeTemperature(fine).profile
-    return profile[np.arange(nz) * r + r // 2]
-
-
-def initial_temperature(case: Case, mesh: Mesh | None = None) -> np.ndarray:
-    """Temperature (K) of every cell in blockMesh order: the stack profile in the stack
-    (cell centre x < stack_length, setFields' box), the initial temperature in the air."""
-    mesh = mesh or Mesh.from_case(case)
-    centres, layers = mesh.cells()
-    stack = centres[:, 0] < case.geometry.stack_length
-    return np.where(stack, stack_temperature(case)[layers], case.process.initial_temperature)
+    return np.linspace(0.0, case.geometry.stack_height, r * nz + 1), profile
 
 
 def initial_orientation(case: Case, mesh: Mesh | None = None) -> np.ndarray | None:
@@ -273,11 +277,6 @@ def initial_orientation(case: Case, mesh: Mesh | None = None) -> np.ndarray | No
 def _symm_tensor_list(values: np.ndarray) -> str:
     return (f"nonuniform List<symmTensor>\n{len(values)}\n(\n"
             + "\n".join(vec(v) for v in values) + "\n)\n")
-
-
-def _scalar_list(values: np.ndarray) -> str:
-    return (f"nonuniform List<scalar>\n{len(values)}\n(\n"
-            + "\n".join(num(v) for v in values) + "\n)\n")
 
 
 # --------------------------------------------------------------------------- rendering
@@ -378,6 +377,19 @@ def edited_files(case_dir: str | Path, case: Case) -> list[str]:
     return out
 
 
+def _temperature_regions(case: Case, margin) -> str:
+    """setFieldsDict regions giving the stack's cells the temperature of their slab."""
+    z, T = stack_temperature_slabs(case)
+    lo, hi = [-c for c in margin], [case.geometry.stack_length, margin[1]]
+    out = []
+    for k, Tk in enumerate(T):
+        zl = z[k] if k else -margin[2]                 # the end slabs reach past the molds
+        zh = z[k + 1] if k < len(T) - 1 else 2 * margin[2]
+        out.append(f"    boxToCell {{ box {vec((lo[0], lo[1], zl))} {vec((hi[0], hi[1], zh))}; "
+                   f"fieldValues ( volScalarFieldValue T {num(Tk)} ); }}")
+    return "\n".join(out)
+
+
 def render(case: Case) -> dict[str, str]:
     """Text of every file of the case (relative path -> text), nothing written."""
     _check_case(case)
@@ -421,7 +433,8 @@ def render(case: Case) -> dict[str, str]:
         "lambda": num(fr.lambda_), "m": num(fr.m), "v0": num(fr.v0),
         "T0": num(p.initial_temperature), "Tmold": num(p.mold_temperature),
         "conductance": num(th.gap_conductance), "preheat": num(p.preheat_time),
-        "internalField": _scalar_list(initial_temperature(case, mesh)),
+        "internalField": f"uniform {num(p.initial_temperature)}",
+        "temperatureRegions": _temperature_regions(case, margin),
         **_orientation_entries(case, mesh),
         "eosName": m.compaction.table, "tensionModulus": num(m.compaction.tension_modulus),
         "eosTable": eos_table(case), "incompressible": "no" if f.compaction else "yes", "ventOpenToEnd": num(f.vent_open_to_end),
@@ -488,7 +501,7 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
 
 def check_cell_centres(case_dir: str | Path) -> float:
     """Compare OpenFOAM's cell centres (postProcess -func writeCellCentres) of a meshed
-    case with :class:`Mesh`'s, on which 0/T was written; returns the largest difference
+    case with :class:`Mesh`'s, on which a per-cell 0/A was written; returns the largest difference
     (m).  Raises RuntimeError if any differs by more than 1e-9 of the domain extent."""
     from foamsmc.config.case import load_case
     from foamsmc.foam.fields import read_internal_field
@@ -506,11 +519,11 @@ def check_cell_centres(case_dir: str | Path) -> float:
             (d / "0" / name).unlink(missing_ok=True)
     if C.shape != expected.shape:
         raise RuntimeError(f"{d}: blockMesh made {len(C)} cells, foamsmc expected "
-                           f"{len(expected)}; 0/T does not fit the mesh")
+                           f"{len(expected)}; 0/A (from the orientation file) does not fit the mesh")
     extent = np.array([mesh.xs[-1], mesh.ys[1] - mesh.ys[0], mesh.zs[-1]])
     err = np.abs(C - expected)
     if np.any(err > 1e-9 * extent):
         i = int(np.argmax(np.max(err / extent, axis=1)))
         raise RuntimeError(f"{d}: cell {i} lies at {C[i]} in OpenFOAM's mesh but at "
-                           f"{expected[i]} in foamsmc's: the cell order of 0/T is wrong")
+                           f"{expected[i]} in foamsmc's: the cell order of 0/A is wrong")
     return float(err.max())

@@ -403,12 +403,14 @@ def _alive(pid: int) -> bool:
 
 
 def prepare_case(case_dir: str | Path) -> Path:
-    """Mesh and initial fields (./Allrun -prepare: blockMesh, alpha.smc, setFields), then
+    """Mesh and initial fields (./Allrun -prepare: blockMesh, alpha.smc, setFields), then,
+    for a case whose 0/A came per cell from an orientation file,
     :func:`foamsmc.foam.build.check_cell_centres`."""
-    from foamsmc.foam.build import check_cell_centres
+    from foamsmc.foam.build import ORIENTATION_FILE, check_cell_centres
     d = _case_dir(case_dir)
     _allrun(d, ["-prepare"], None)
-    check_cell_centres(d)
+    if (d / ORIENTATION_FILE).is_file():
+        check_cell_centres(d)
     return d
 
 
