@@ -39,7 +39,13 @@ def orientation_field_figure(centroids, A, alpha, title: str = ""):
     import matplotlib.tri as mtri
     tri = mtri.Triangulation(x, z)
     tri.set_mask(alpha[tri.triangles].mean(axis=1) < 0.5)       # the air left blank
-    pc = ax[1].tripcolor(tri, A[:, 0, 0], shading="gouraud", cmap="viridis", vmin=0, vmax=1)
+    # the colour scale spans the SMC's own values (a nearly uniform field would show as one
+    # colour on 0..1), at least 0.02 wide
+    shown = A[alpha >= 0.5, 0, 0] if np.any(alpha >= 0.5) else A[:, 0, 0]
+    lo, hi = float(shown.min()), float(shown.max())
+    mid, half = 0.5 * (lo + hi), max(0.5 * (hi - lo), 0.01)
+    pc = ax[1].tripcolor(tri, A[:, 0, 0], shading="gouraud", cmap="viridis",
+                         vmin=max(mid - half, 0.0), vmax=min(mid + half, 1.0))
     fig.colorbar(pc, ax=ax[1], label="A_xx")
     ax[1].set(xlabel="x (mm)", ylabel="z (mm)", title="A_xx in the SMC")
     if title:
@@ -143,10 +149,10 @@ def breakdown_figure(fr: dict, case):
     ax[0].plot(t, fr["F_compaction"], label="compaction p(ρ)")
     ax[0].plot(t, fr["F_fiber"], label="fiber stress (η₂ term)")
     ax[0].plot(t, fr["F_matrix"], label="matrix viscous stress")
-    ax[0].set(title="mold pressure = p(ρ) + viscous normal stress", ylabel="force (kN)")
+    ax[0].set(title="force = compaction + viscous normal stresses on the mold", ylabel="force (kN)")
     ax[1].plot(t, fr["F_friction"], label="borne by mold friction (-σ_xx)")
     ax[1].plot(t, fr["F"] - fr["F_friction"], label="elongational stress (σ_xx - σ_zz)")
-    ax[1].set(title="mold pressure = friction-borne + elongational")
+    ax[1].set(title="force = friction-borne + elongational")
     for a in ax:
         a.set_xlabel("time after switch to force control (s)")
         a.grid(True, alpha=0.3)
@@ -186,9 +192,11 @@ def gap_figure(profiles, history, t_switch: float | None, title: str = ""):
     fig = plt.figure(figsize=(2.1 * max(len(names), 4) + 1, 9), layout="constrained")
     grid = fig.add_gridspec(3, len(names))
     colors = plt.cm.viridis(np.linspace(0, 0.9, max(len(p) for p in profiles.values())))
+    first_u = first_T = None                 # every column on the same scales, to compare
     for j, name in enumerate(names):
-        au = fig.add_subplot(grid[0, j])
-        aT = fig.add_subplot(grid[1, j], sharey=au)
+        au = fig.add_subplot(grid[0, j], sharex=first_u, sharey=first_u)
+        aT = fig.add_subplot(grid[1, j], sharex=first_T, sharey=au)
+        first_u, first_T = first_u or au, first_T or aT
         for k, pr in enumerate(profiles[name]):
             if not pr.covered:
                 continue
