@@ -5,6 +5,7 @@ it (build-case, DIR/Allrun, post) against the 1D model of the same case, and ser
 is made Newtonian and isothermal (n = 1 gives eta = D1/2; alpha1 = 0) and, for the 1D model,
 incompressible (smcFoam has no compaction yet) and without fiber stress (NO_FIBERS)."""
 
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -211,6 +212,34 @@ def test_resume_after_the_switch_continues_the_run(tmp_path):
     # the outer iterations stop within force_tolerance (1e-3): a restart from the written
     # fields may stop them an iteration apart
     assert errF < 3e-3 and errh < 1e-7
+
+
+def test_a_run_resumed_from_a_write_time_is_the_same_run(tmp_path):
+    """A force-controlled run resumed from one of its write times (after the switch) on the
+    same rank count continues it to 1e-6 in force, sensor pressures and gap: every piece of
+    state comes back from the time folder (fields, psi.smc, fiberStress, the controller's
+    state in uniform/pressState), and press.dat's lines after the restart time are
+    superseded by the resumed run's."""
+    overrides = [*NO_FIBERS, "press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
+                 "output.max_time=60 ms"]
+    whole = tmp_path / "whole"
+    build_case(tiny(*overrides), whole)
+    run_case(whole, progress=False)
+    a = press(whole)
+    assert a["mode"][a["t"] < 0.03][-1] == "force"          # resumed in force control
+    part = tmp_path / "part"
+    shutil.copytree(whole, part)
+    for p in part.iterdir():
+        if re.fullmatch(r"[0-9.e-]+", p.name) and float(p.name) > 0.03 + 1e-12:
+            shutil.rmtree(p)
+    run_case(part, resume=True, progress=False)
+    b = press(part)
+    late = a["t"] > 0.03 + 1e-9
+    err = {k: np.abs(np.interp(a["t"][late], b["t"], b[k]) / a[k][late] - 1).max()
+           for k in ["F", "h"] + [k for k in a if k.startswith("p_")]}
+    print("\nresumed at 30 ms against the uninterrupted run: "
+          + ", ".join(f"{k} {v:.1e}" for k, v in err.items()))
+    assert len(b["t"]) == len(a["t"]) and max(err.values()) < 1e-6
 
 
 def test_a_parallel_run_resumes_on_any_rank_count_and_decomposition(tmp_path):

@@ -95,9 +95,16 @@ def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
 
 
 def last_line_of_each_time(t: np.ndarray) -> np.ndarray:
-    """Indices of the last line of each time in ``t``, in increasing time (a resumed run
-    appends the lines after its restart time again)."""
-    return len(t) - 1 - np.unique(t[::-1], return_index=True)[1]
+    """Indices of the lines that make one history in increasing time: a resumed run appends
+    the steps after its restart time again, and where the time goes back every earlier line
+    from that time on is superseded (also a time written again with more digits)."""
+    kept: list[int] = []
+    for i, ti in enumerate(t):
+        tol = 1e-9 * max(abs(ti), 1e-12)
+        while kept and t[kept[-1]] >= ti - tol:
+            kept.pop()
+        kept.append(i)
+    return np.array(kept, dtype=int)
 
 
 def _is_number(s: str) -> bool:

@@ -121,7 +121,8 @@ volScalarField rho1
 );
 rho1.oldTime();
 
-// drho1/dp of the EOS
+// drho1/dp of the EOS at the last iteration's EOS pressure; written, so that a
+// restart's first pressure equation is the uninterrupted run's
 volScalarField psi1
 (
     IOobject
@@ -129,8 +130,8 @@ volScalarField psi1
         "psi.smc",
         runTime.timeName(),
         mesh,
-        IOobject::NO_READ,
-        IOobject::NO_WRITE
+        IOobject::READ_IF_PRESENT,
+        IOobject::AUTO_WRITE
     ),
     mesh,
     dimensionedScalar(dimDensity/dimPressure, Zero),
@@ -355,7 +356,9 @@ if (p_rgh.needReference())
 
 // The SMC's compressibility at the start, for the first pressure equation (with
 // psi1 = 0 a charge that fills a closed mold would be incompressible against the
-// closing mold); rho1 stays as read (a restart's is the EOS's of its p)
+// closing mold); rho1 stays as read (a restart's is the EOS's of its p), and a
+// restart reads psi1 as the run left it
+if (!psi1.headerOk())
 {
     volScalarField rho1Start("rho1Start", rho1);
     compaction.correct(p, rho1Start, psi1);

@@ -29,7 +29,9 @@ volSymmTensorField sigmaF
         "fiberStress",
         runTime.timeName(),
         mesh,
-        IOobject::NO_READ,
+        // a restart reads it: the mold friction's wall traction (powerLawSlip)
+        // of the first iteration is the last one's of the uninterrupted run
+        orientation.fiberStress() ? IOobject::READ_IF_PRESENT : IOobject::NO_READ,
         orientation.fiberStress() ? IOobject::AUTO_WRITE : IOobject::NO_WRITE
     ),
     mesh,

@@ -10,8 +10,9 @@
 // PIMPLE entry initialisePotentialFlow (default yes); only when U is zero
 // and the vent is open somewhere (a charge that fills the mold compacts
 // instead: its potential flow would leave through the closed vent).
+// (the vent's cells: the face value at the vent is the air's, 0/alpha.smc)
 const bool ventOpen =
-    gMax(1 - alpha1.boundaryField()[ventPatchi]) > 0.5;
+    gMax(1 - alpha1.boundaryField()[ventPatchi].patchInternalField()()) > 0.5;
 if
 (
     pimple.dict().lookupOrDefault("initialisePotentialFlow", true)

@@ -41,7 +41,7 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(p, iF),
     alphaName_("alpha.smc"),
     fixedInSmc_(true),
-    alphaClosed_(0.05),
+    alphaClosed_(0.5),
     fixedValue_(Zero)
 {
     this->refValue() = Zero;
@@ -80,7 +80,7 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(p, iF),
     alphaName_(dict.lookupOrDefault<word>("alpha", "alpha.smc")),
     fixedInSmc_(true),
-    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", 0.05)),
+    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", 0.5)),
     fixedValue_(Zero)
 {
     this->patchType() = dict.lookupOrDefault<word>("patchType", word::null);
@@ -216,7 +216,7 @@ void Foam::ventFvPatchField<Type>::write(Ostream& os) const
     fvPatchField<Type>::write(os);
     os.writeEntryIfDifferent<word>("alpha", "alpha.smc", alphaName_);
     os.writeEntry("fixedIn", word(fixedInSmc_ ? "smc" : "air"));
-    os.writeEntryIfDifferent<scalar>("alphaClosed", 0.05, alphaClosed_);
+    os.writeEntryIfDifferent<scalar>("alphaClosed", 0.5, alphaClosed_);
     os.writeKeyword("refValue")
         << word("uniform") << token::SPACE << fixedValue_
         << token::END_STATEMENT << nl;

@@ -33,12 +33,16 @@ Group
 Description
     A mold vent: open for the air, closed for the SMC. A mixed condition
     whose fixed-value fraction is the closure c = min(alpha_f/alphaClosed, 1)
-    of the face, alpha_f the larger SMC fraction of the face and its cell (fixedIn smc: the velocity, fixed
-    to refValue = 0 where the paste reaches the vent, zero gradient where
-    air leaves), or 1 - c (fixedIn air: the pressure, fixed to refValue
-    where air leaves, zero gradient, i.e. no flux driven by it, where the
-    paste sits). alphaClosed (default 0.05) closes a face before the smeared
-    front (alpha_f ~ 0.5) would carry paste out with the air.
+    of the face, alpha_f the larger SMC fraction of the face and its cell
+    (fixedIn smc: the velocity, fixed to refValue = 0 where the paste reaches
+    the vent, zero gradient where air leaves), or 1 - c (fixedIn air: the
+    pressure, fixed to refValue where air leaves, zero gradient, i.e. no flux
+    driven by it, where the paste sits). With alpha fixed to 0 at the vent
+    (the air's only, in and out: no paste leaves), alpha_f is the cell's, and
+    alphaClosed (default 0.5) shuts a face once its cell is half paste: air
+    left under the top mold while the paste reached the vent's lower cells
+    escapes (closing at 0.05 of a smeared front trapped it in the 25 % trial,
+    whose front then never reached the tool's end).
     The pair keeps the SMC in the mold once it fills it (the real vents of
     a mold are too narrow for the paste): with incompressible SMC the press
     force then rises to its maximum and the controller stops the mold.
@@ -48,7 +52,7 @@ Usage
         Property     | Description                      | Required | Default
         alpha        | SMC phase-fraction field         | no  | alpha.smc
         fixedIn      | smc or air                       | yes |
-        alphaClosed  | alpha_f from which a face is shut | no  | 0.05
+        alphaClosed  | alpha_f from which a face is shut | no  | 0.5
         refValue     | value where fixed, uniform       | yes |
     \endtable
 
