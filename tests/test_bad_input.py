@@ -268,8 +268,10 @@ def test_a_signal_stops_the_whole_run(tmp_path, signame):
     from foamsmc.foam.run import LOCK
     d = _fake_case(tmp_path / "case", "sleep 60 & echo $! > child.pid; wait")
     (d / "case.yaml").write_text("name: fake\n")
+    # (SIGINT as a terminal delivers it: a test run in the background inherits it ignored)
     proc = subprocess.Popen([sys.executable, "-m", "foamsmc.cli", "run", str(d), "--resume",
-                             "-q"], stderr=subprocess.PIPE, text=True)
+                             "-q"], stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     for _ in range(100):
         if (d / "child.pid").is_file() and (d / "child.pid").read_text().strip():
             break

@@ -350,7 +350,9 @@ def _signals_stop_the_run():
     def stop(signum, frame):
         raise RunStopped(signum)
 
-    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    # (a signal the run was started to ignore, nohup's SIGHUP, stays ignored)
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)
+           if signal.getsignal(s) is not signal.SIG_IGN}
     try:
         yield
     finally:
