@@ -19,13 +19,30 @@ def _add_set(p: argparse.ArgumentParser) -> None:
                    help=SET_HELP)
 
 
-def _quantity(dimension: str):
+def _quantity(dimension: str, positive: bool = False):
     def parse(text: str) -> float:
         try:
-            return units.parse(text, dimension)
+            value = units.parse(text, dimension)
         except ValueError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
+        if positive and value <= 0:
+            raise argparse.ArgumentTypeError(f"expected a positive {dimension}, got {text!r}")
+        return value
     parse.__name__ = dimension
+    return parse
+
+
+def _at_least(n: int):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < n:
+            raise argparse.ArgumentTypeError(f"expected a whole number of at least {n}, "
+                                             f"got {text!r}")
+        return value
+    parse.__name__ = "count"
     return parse
 
 
@@ -34,8 +51,16 @@ def _fit(a, name: str, run) -> None:
     """Run a fit into a temporary folder; its NAME_fit.* join the output folder at the end."""
     out = Outputs(a.output, files=[f"{name}_fit{e}" for e in (".yaml", ".png", ".txt")],
                   overwrite=a.overwrite)
+    import numpy as np
     with out.writing() as tmp:
-        result = run(tmp)
+        try:
+            result = run(tmp)
+        except (ValueError, ArithmeticError, IndexError, np.linalg.LinAlgError) as exc:
+            if isinstance(exc, InputError):
+                raise
+            raise InputError(f"the data cannot determine the {name} fit ({exc}); nothing was "
+                             "written", file=" ".join(map(str, a.csv if isinstance(a.csv, list)
+                                                          else [a.csv]))) from None
     print(result.report)
     print(f"\nwrote {a.output}/{result.name}_fit.yaml, .png, .txt")
 
@@ -195,7 +220,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("csv", type=Path)
     p.add_argument("--paper-curve", type=Path, help="CSV of a reference curve to compare with "
                    "(temperature_C, shear_rate_1_per_s, viscosity_kPa_s)")
-    p.add_argument("--shear-rate-0", type=_quantity("rate"), default=0.1,
+    p.add_argument("--shear-rate-0", type=_quantity("rate", positive=True), default=0.1,
                    help="fixed transition shear rate (default 0.1 1/s)")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
     p.add_argument("--overwrite", action="store_true", help="replace results written before")
@@ -206,9 +231,10 @@ def build_parser() -> argparse.ArgumentParser:
                                     "pressure_bar) at fixed pressure levels into an EOS table.")
     p.add_argument("csv", type=Path)
     p.add_argument("--reference", type=Path, help="CSV (hencky_strain, pressure_bar) to compare with")
-    p.add_argument("--p-max", type=_quantity("pressure"), default=120e5,
+    p.add_argument("--p-max", type=_quantity("pressure", positive=True), default=120e5,
                    help="highest pressure level (default 120 bar)")
-    p.add_argument("--levels", type=int, default=20, help="number of pressure levels (default 20)")
+    p.add_argument("--levels", type=_at_least(2), default=20,
+                   help="number of pressure levels (default 20)")
     p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
     p.add_argument("--overwrite", action="store_true", help="replace results written before")
     p.set_defaults(func=cmd_fit_compaction)
@@ -296,7 +322,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(in parallel with --np > 1), with a progress bar of the "
                                    "simulated time; a failing step shows the end of its log.")
     p.add_argument("dir", type=Path, help="case folder written by build-case")
-    p.add_argument("--np", type=int, help="processors (default: numerics.foam.processors)")
+    p.add_argument("--np", type=_at_least(1), help="processors (default: numerics.foam.processors)")
     p.add_argument("--resume", action="store_true",
                    help="continue from the latest time, without re-meshing")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")

@@ -8,6 +8,8 @@ Column names carry their unit as a suffix (``pressure_bar``, ``shear_rate_1_per_
 from __future__ import annotations
 
 import csv
+import io
+import math
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +32,13 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
     if not path.is_file():
         raise InputError("no such file", file=str(path))
     rows, header, header_line = [], None, None
-    with path.open(newline="") as fh:
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8-sig")                 # a byte-order mark is accepted
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not UTF-8 text (byte {exc.start}); save the table as UTF-8 CSV",
+                         file=str(path), line=raw[:exc.start].count(b"\n") + 1) from None
+    with io.StringIO(text, newline="") as fh:
         for lineno, row in enumerate(csv.reader(fh), start=1):
             if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
                 continue
@@ -50,10 +58,13 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
                     values.append(cell if name in text_columns else np.nan)
                     continue
                 try:
-                    values.append(float(cell))
+                    v = float(cell)
                 except ValueError:
-                    raise InputError(f"column '{name}': expected a number, got {cell!r}",
-                                     file=str(path), line=lineno) from None
+                    v = None
+                if v is None or not math.isfinite(v):
+                    raise InputError(f"column '{name}': expected a finite number, got {cell!r}",
+                                     file=str(path), line=lineno)
+                values.append(v)
             rows.append(values)
     if header is None:
         raise InputError("empty table: no header line", file=str(path))

@@ -306,3 +306,51 @@ def test_run_state_tells_finished_unfinished_and_decomposed_runs(tmp_path):
     state = run_state(d)
     assert (state.latest, state.latest_decomposed) == (0.5, 0.75)
     assert "only in processor*/" in state.warnings()[0]
+
+
+# ---------------------------------------------------------------- CSV tables
+@pytest.mark.parametrize("content, expect", [
+    (b"a,b\n1,2\n3,\xff\n", "not UTF-8"),
+    (b"a,b\n1,2\n3,nan\n", "line 3"),
+    (b"a,b\n1,inf\n", "expected a finite number"),
+    (b"a,b\n1,2,3\n", "expected 2 values"),
+])
+def test_csv_tables_refuse_what_no_fit_can_use(tmp_path, content, expect):
+    from foamsmc.tables import read_csv
+    f = tmp_path / "t.csv"
+    f.write_bytes(content)
+    with pytest.raises(InputError) as exc:
+        read_csv(f, ["a", "b"])
+    assert str(exc.value).startswith(str(f)) and expect in str(exc.value).replace(":3", " line 3")
+
+
+def test_csv_tables_accept_a_byte_order_mark(tmp_path):
+    from foamsmc.tables import read_csv
+    f = tmp_path / "t.csv"
+    f.write_bytes(b"\xef\xbb\xbfa,b\n1,2\n")
+    assert read_csv(f, ["a", "b"])["a"].tolist() == [1.0]
+
+
+def _exit_code(argv) -> int:
+    """main's exit code, also for argparse's refusals (SystemExit)."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return int(exc.code)
+
+
+@pytest.mark.parametrize("args, expect", [
+    (["compaction", "{data}/compaction_trials.csv", "--levels", "0"], "at least 2"),
+    (["compaction", "{data}/compaction_trials.csv", "--p-max", "0 bar"], "positive pressure"),
+    (["compaction", "{one}"], "not monotonic"),
+    (["friction", "{data}/compaction_trials.csv", "--v0", "0 mm/s"], "reference velocity"),
+])
+def test_fits_refuse_degenerate_options_and_data(tmp_path, capsys, data_dir, args, expect):
+    one = tmp_path / "one.csv"
+    one.write_text("trial,hencky_strain,pressure_bar\n1,0,0\n1,-0.1,10\n")
+    out = tmp_path / "out"
+    argv = ["fit", *[a.format(data=data_dir, one=one) for a in args], "-o", str(out)]
+    assert _exit_code(argv) == 2
+    err = capsys.readouterr().err
+    assert expect in err and "Traceback" not in err
+    assert not out.exists()

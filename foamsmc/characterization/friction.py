@@ -310,6 +310,10 @@ def run(csv_paths, outdir, *, refine=True, **options) -> FitResult:
             known[key] = units.parse(text, OPTIONS[key][1])
         except ValueError as exc:
             raise InputError(str(exc), key=key) from None
+        if key == "v0" and known[key] <= 0:
+            raise InputError(f"the reference velocity must be positive, got {text!r}", key="--v0")
+        if known[key] < 0:
+            raise InputError(f"expected a pressure of 0 or more, got {text!r}", key=key)
     paths = [csv_paths] if isinstance(csv_paths, (str, Path)) else list(csv_paths)
     trials = [read(p) for p in paths]
     try:
