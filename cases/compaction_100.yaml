@@ -1,5 +1,5 @@
 # Compaction trial at 100 % mold coverage: nothing flows sideways, the mold pressure is the
-# compaction equation of state (physics notes 6.4).  Slow closing keeps the viscous part small.
+# compaction equation of state (model.md §6.4).  Slow closing keeps the viscous part small.
 name: compaction_100
 description: compaction test, 100 % coverage, 800 x 450 mm, 4.5 mm
 

@@ -1,4 +1,4 @@
-"""The virtual press controller (physics notes 2.1).
+"""The virtual press controller (model.md §2).
 
 One implementation, whose parameters (the case's ``press`` section) smcFoam
 shares.  A controller states the closing speed of a time step as a constraint
@@ -10,7 +10,7 @@ control is implicit and time-step independent where the law allows it:
 - ``exact`` (default): after the switch, F = F_max at every step, as a press
   with parallelism control achieves.  The solver follows the root nearest the
   previous hdot (Newton from there), which is the physical branch: F is not a
-  monotone function of hdot after the switch (physics notes 2.1);
+  monotone function of hdot after the switch (model.md §2);
 - ``pi``: a continuous PI law on the normalised force error e = (F_max - F)/F_max,
   hdot = hdot_m (I + K_p e), dI/dt = e/T_i, I = 1 at the switch (bumpless),
   applied implicitly (e at the end of the step): independent of the step;

@@ -3,7 +3,7 @@
 200 straight bundles of ten 2.5 mm segments lie along x in the frictionless Newtonian squeeze
 flow, which stretches them at D = -hdot/h. Held inextensible, each is a rigid rod in uniaxial
 extension: the matrix drags its segments with eta l cPar D s (s from the rod's centre) and it
-dissipates eta cPar D^2 l^3 N (N^2 - 1)/12 (physics notes 5, the slender-body drag of
+dissipates eta cPar D^2 l^3 N (N^2 - 1)/12 (model.md §5, the slender-body drag of
 bundleProperties). Two-way, the press pays for that work on top of the matrix's own:
 dF hdot = P + dPhi, where dPhi >= 0 is the change of the matrix's dissipation (the undisturbed
 squeeze flow has the least dissipation of all flows with the same mold motion). One-way, the

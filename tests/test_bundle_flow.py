@@ -1,7 +1,7 @@
 """Bundle kinematics in libsmc's bundleCloud (issue 6 §4), through the smcBundleFlow utility in
 frozen linear flows on the tiny strip's mesh: a straight bundle in simple shear follows
-cot(phi) = cot(phi0) + gamma_dot t (physics notes 5), a planar-isotropic population in planar
-elongation follows physics notes 6.1, and every bundle keeps its length."""
+cot(phi) = cot(phi0) + gamma_dot t (model.md §5), a planar-isotropic population in planar
+elongation follows model.md §6.1, and every bundle keeps its length."""
 
 import subprocess
 from pathlib import Path
@@ -149,7 +149,7 @@ def elongation(tmp_path_factory):
 
 def test_planar_elongation_population(elongation):
     """u = (eps x, 0, -eps z): straight bundles of a planar-isotropic population turn towards x;
-    their length-weighted A_xx follows each bundle's exact rotation to 2e-4 and physics notes
+    their length-weighted A_xx follows each bundle's exact rotation to 2e-4 and docs/model.md
     6.1, a/(a + 1) with a = exp(eps t), within 0.03; lengths within 1e-6."""
     b, nodes, run = elongation
     rate, d = 1.0, run("serial")

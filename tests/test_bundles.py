@@ -1,4 +1,4 @@
-"""The initial bundle population (foamsmc.bundles.generation; physics notes 5, issue 6 §1):
+"""The initial bundle population (foamsmc.bundles.generation; model.md §5, issue 6 §1):
 fiber volume, geometry, clipping at the stack edges, planar isotropy, sheets and tags,
 reproducibility, and build-case's files."""
 
@@ -159,7 +159,7 @@ def test_cell_fields_of_the_bundles():
 
 
 def test_slender_body_drag_coefficients(tmp_path):
-    """foamsmc.bundles.drag: physics notes 5's coefficients, and build-case writes them (and the
+    """foamsmc.bundles.drag: model.md §5's coefficients, and build-case writes them (and the
     bundle radius) into constant/bundleProperties for the case's choice of aspect ratio."""
     import math
     from foamsmc.bundles import drag

@@ -92,7 +92,7 @@ LAM, M, V0 = 3.0e6, 0.6, 1e-3
 
 
 def test_synthetic_pressure_integrates_the_friction_law():
-    """p(x) of physics notes 6.3 equals int_x^X (2/h) |tau(|hdot| x'/h)| dx' (independent check)."""
+    """p(x) of model.md §6.3 equals int_x^X (2/h) |tau(|hdot| x'/h)| dx' (independent check)."""
     times, h, x, p = ff.synthesize(LAM, M, V0, n_times=5)
     rate = -np.gradient(h, times) / h
     X = 0.6 * 4.5e-3 / h

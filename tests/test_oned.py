@@ -1,4 +1,4 @@
-"""The 1D press-rheometer model against the exact solutions of physics notes 6, conservation
+"""The 1D press-rheometer model against the exact solutions of model.md §6, conservation
 and convergence."""
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Tests of foamsmc.orientation.closures and .jeffery (physics notes 1.4, 6.1).
+"""Tests of foamsmc.orientation.closures and .jeffery (model.md §1.4, 6.1).
 
 fiberoripy (the paper's first author's package) is the independent reference.
 """
@@ -228,7 +228,7 @@ def test_planar_elongation_ibof_against_exact():
     err4 = closures.ibof(A)[:, 0, 0, 0, 0] - Axxxx_exact
     print(f"\nIBOF planar elongation at a=4: A_xx={A[-1, 0, 0]:.6f} (exact 0.8, error {err[-1]:+.3e}), "
           f"A_xxxx error {err4[-1]:+.3e}, A_zz={A[-1, 2, 2]:+.3e}")
-    assert A[-1, 0, 0] == pytest.approx(0.80099, abs=5e-5)  # physics notes 6.1
+    assert A[-1, 0, 0] == pytest.approx(0.80099, abs=5e-5)  # model.md §6.1
     assert np.all(np.abs(err) < 2e-3)
     assert np.all(np.abs(err4) < 2e-3)
     np.testing.assert_allclose(np.trace(A, axis1=1, axis2=2), 1.0, atol=1e-9)

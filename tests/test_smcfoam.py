@@ -1,5 +1,5 @@
 """smcFoam on a tiny 2D strip (tests/cases/tiny_strip.yaml, 40 x 6 cells, 50 ms of closing at
-1 mm/s): the exact squeeze flows of physics notes 6.2 and 6.3, the case pipeline as a user runs
+1 mm/s): the exact squeeze flows of model.md §6.2 and 6.3, the case pipeline as a user runs
 it (build-case, DIR/Allrun, post) against the 1D model of the same case, and serial against
 2 ranks, restarts, the fiber orientation (6.1) and the squeeze with the fiber stress. The paste
 is made Newtonian and isothermal (n = 1 gives eta = D1/2; alpha1 = 0) and, for the 1D model,
@@ -350,7 +350,7 @@ def test_front_position_in_planar_elongation(elongation_run):
 
 def fiber_squeeze(tmp_path, max_delta_t: str):
     """The frictionless Newtonian squeeze with the card's fibers (eta2/eta ~ 2490): force
-    history against physics notes 6.2 with the fiber stress,
+    history against model.md §6.2 with the fiber stress,
     F = W X (|hdot|/h) [4 eta + eta2 A_xxxx], A_xxxx of 6.1 at a = h0/h."""
     from foamsmc.orientation import jeffery
 

@@ -67,7 +67,7 @@ def test_viscosity_of_a_compacting_charge_takes_the_deviatoric_rate(tmp_path):
     """The full mold compacting at 1 mm/s, the card's shear-thinning paste (n = 0.385),
     isothermal (alpha1 = 0): nothing flows along the gap, D = diag(0, 0, du_z/dz), and every
     cell's viscosity (clear of the vent; outer iterations converged to 1e-8 in force) is the
-    card's at the equivalent shear rate sqrt(2 D':D') = sqrt(4/3) |du_z/dz| (physics notes
+    card's at the equivalent shear rate sqrt(2 D':D') = sqrt(4/3) |du_z/dz| (docs/model.md
     1.1), to 1e-6, du_z/dz the cell's Gauss gradient of the written U (u_z = hdot z/h within
     3e-6). sqrt(2 D:D) = sqrt(2) |du_z/dz| would give a viscosity 8 % lower at this rate."""
     from foamsmc.foam.fields import read_cells
@@ -109,7 +109,7 @@ def test_viscosity_of_a_compacting_charge_takes_the_deviatoric_rate(tmp_path):
 def compacting_squeeze(case, t_out: np.ndarray) -> np.ndarray:
     """Press force (N) of the uniformly compacting frictionless strip (module docstring), with
     the fiber stress if the card has one: sigma_xx = -p + V_xxxx D_xx + V_xxzz D_zz = 0 and
-    the mold pressure p - V_zzxx D_xx - V_zzzz D_zz (physics notes 1.4), A of 6.1 at the
+    the mold pressure p - V_zzxx D_xx - V_zzzz D_zz (model.md §1.4), A of 6.1 at the
     stretch a = X/X0 (closure-free)."""
     g, eos, fibers = case.geometry, case.material.eos, case.material.fibers
     eta = case.material.viscosity.D1 / 2

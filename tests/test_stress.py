@@ -1,4 +1,4 @@
-"""Tests of foamsmc.orientation.stress: the one stress form of physics notes 1.4."""
+"""Tests of foamsmc.orientation.stress: the one stress form of model.md §1.4."""
 
 import numpy as np
 import pytest
@@ -16,7 +16,7 @@ def planar_fibers(theta, weights=None):
 
 
 def stretched_planar(a, n=400):
-    """Planar isotropic fibers after stretch a in x (physics notes 6.1), exact moments."""
+    """Planar isotropic fibers after stretch a in x (model.md §6.1), exact moments."""
     th = np.linspace(0, 2 * np.pi, n, endpoint=False)
     return planar_fibers(np.arctan2(np.sin(th), a * np.cos(th)))
 
@@ -94,7 +94,7 @@ def test_planar_components_with_ibof_are_only_approximate():
     assert V[2, 2, 0, 0] == pytest.approx(pc.V_zzxx + ETA2 * A4[2, 2, 0, 0], rel=1e-12)
     assert V[0, 0, 2, 2] == pytest.approx(pc.V_xxzz + ETA2 * A4[0, 0, 2, 2], rel=1e-12)
     assert V[2, 2, 2, 2] == pytest.approx(pc.V_zzzz + ETA2 * A4[2, 2, 2, 2], rel=1e-12)
-    # eta2 A4_xxzz is of the order of the matrix term 2/3 eta (physics notes 1.4)
+    # eta2 A4_xxzz is of the order of the matrix term 2/3 eta (model.md §1.4)
     assert 0.5 < ETA2 * A4[0, 0, 2, 2] / (2 / 3 * ETA) < 2
 
 
@@ -123,7 +123,7 @@ def test_pure_z_compaction_gives_no_fiber_stress_for_planar_fibers():
 @pytest.mark.parametrize("a", [1.0, 4.0])
 def test_squeeze_flow_identity(a):
     # Incompressible plane squeeze D = diag(-d, 0, d):
-    # sigma_zz - sigma_xx = d (4 eta + eta2 A_xxxx) (physics notes 6.2).
+    # sigma_zz - sigma_xx = d (4 eta + eta2 A_xxxx) (model.md §6.2).
     A, A4 = stretched_planar(a)
     d = -0.35
     sig = stress.stress(P, ETA, ETA2, A, A4, np.diag([-d, 0.0, d]))

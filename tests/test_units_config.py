@@ -60,7 +60,7 @@ def test_default_card_values(card):
     assert card.viscosity.T_star == pytest.approx(40.73 + 273.15)
     assert card.friction.lambda_ == 3.0e6 and card.friction.v0 == 1e-3
     assert card.thermal.gap_conductance == 403.0
-    # physics notes 1: R = 0.0977 mm, r_p = 127.9, eta2/eta ~ 2490
+    # model.md §1: R = 0.0977 mm, r_p = 127.9, eta2/eta ~ 2490
     assert card.fibers.radius == pytest.approx(0.0977e-3, rel=1e-3)
     assert card.fibers.r_p == pytest.approx(127.9, abs=0.05)
     assert card.fibers.eta2_ratio == pytest.approx(2490, rel=2e-3)

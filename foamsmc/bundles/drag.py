@@ -1,4 +1,4 @@
-"""Hydrodynamic resistance of a bundle segment (physics notes 5).
+"""Hydrodynamic resistance of a bundle segment (model.md §5).
 
 Slender-body theory (Batchelor; Cox) for a cylinder of aspect ratio r moving through a matrix of
 viscosity eta: the force on a segment of length l moving at v relative to the matrix u is
@@ -16,7 +16,7 @@ import math
 
 
 def coefficients(r: float) -> tuple[float, float]:
-    """(c_par, c_perp), dimensionless, for aspect ratio r (physics notes 5)."""
+    """(c_par, c_perp), dimensionless, for aspect ratio r (model.md §5)."""
     if r <= 2.0:
         raise ValueError(f"slender-body drag needs an aspect ratio well above 1, got {r:g}")
     log = math.log(2.0 * r)

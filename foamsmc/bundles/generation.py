@@ -1,4 +1,4 @@
-"""The initial bundle population of a stack (physics notes 5; paper section 3.2).
+"""The initial bundle population of a stack (model.md §5; paper section 3.2).
 
 Bundles are straight chains of ``n`` segments of length ``l_seg`` (the card's bundle length
 ``l = n l_seg``), lying in the plane of the stack at a height uniform in [R, h0 - R] (R the

@@ -41,7 +41,7 @@ from foamsmc.materials.friction import friction_stress
 #: The paper's parameters (Table 4), SI.
 PAPER = {"lambda": 3.0e6, "m": 0.6, "v0": 1e-3}
 
-#: Centre-line sensors of the press rheometer (physics notes 2), m.
+#: Centre-line sensors of the press rheometer (model.md §2), m.
 RHEOMETER_SENSORS = {"P1": 0.032, "P2": 0.146, "P3": 0.248, "P5": 0.450, "P6": 0.552,
                      "P7": 0.604, "P9": 0.709}
 
@@ -113,7 +113,7 @@ class Pairs:
 
 def pairs(times, gap, x, p, dp_min=OPTIONS["dp_min"][0], p_covered=OPTIONS["p_covered"][0],
           trial=0) -> Pairs:
-    """(v_s, tau) of every adjacent sensor pair and sample that passes the filters (physics notes 1.3).
+    """(v_s, tau) of every adjacent sensor pair and sample that passes the filters (model.md §1.3).
 
     times (s), gap h (m), sorted sensor positions x (m), pressures p (Pa, (n_t, n_x)).
     hdot = dh/dt by central differences (np.gradient).  A sample counts while
@@ -207,7 +207,7 @@ def fit_trials(trials, *, dp_min=OPTIONS["dp_min"][0], p_covered=OPTIONS["p_cove
 
 def _report(par, pr, refine, names):
     lam_unit = "MN s/m^3"
-    lines = ["Hydrodynamic power-law mold friction (physics notes 1.3):",
+    lines = ["Hydrodynamic power-law mold friction (model.md §1.3):",
              "tau = -lambda (|v_s|/v0)^(m-1) v_s, from adjacent sensor pairs in plug flow.", "",
              f"{'':10s}{'fitted':>16s}{'paper':>16s}{'difference':>12s}",
              f"{'lambda':10s}{units.format(par['lambda'], lam_unit, 4):>16s}"

@@ -204,7 +204,7 @@ class Foam(Strict):
 
 
 class Bundles(Strict):
-    """Fiber bundles resolved one by one (physics notes 5): chains of straight segments in the
+    """Fiber bundles resolved one by one (model.md §5): chains of straight segments in the
     stack, from the card's bundle length, cross-section and fiber volume fraction.
 
     The stack is ``sheets`` sheets of equal height; the bundles of the sheets in ``tagged``
@@ -215,12 +215,12 @@ class Bundles(Strict):
     sheets: int = pydantic.Field(default=4, ge=1)
     tagged: list[int] = []
     seed: int = 0
-    # aspect ratio in the slender-body drag (physics notes 5): the whole bundle's or a segment's
+    # aspect ratio in the slender-body drag (model.md §5): the whole bundle's or a segment's
     drag_aspect_ratio: Literal["bundle", "segment"] = "bundle"
     # two_way: the drag's reaction acts on the matrix; one_way: the bundles only follow it
     coupling: Literal["two_way", "one_way"] = "two_way"
     # bundle-bundle contact: no interpenetration (rigid normal penalty) and lubrication of
-    # the matrix film between close bundles (physics notes 5, libsmc bundleContact)
+    # the matrix film between close bundles (model.md §5, libsmc bundleContact)
     contact: bool = True
     lubrication: bool = True
     # normal penalty per contact (N/m), f = k delta beyond the initial overlap; none: rigid.

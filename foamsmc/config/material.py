@@ -27,7 +27,7 @@ DEFAULT_CARD = "UPPH-GF-SMC"
 
 
 class Viscosity(Strict):
-    """Cross-WLF-like paste viscosity (physics notes 1.1)."""
+    """Cross-WLF-like paste viscosity (model.md §1.1)."""
 
     model: Literal["cross_wlf"] = "cross_wlf"
     D1: Q("viscosity", gt=0)
@@ -79,7 +79,7 @@ class EOSTable(Strict):
 
 
 class Compaction(Strict):
-    """Tabulated compaction equation of state (physics notes 1.2)."""
+    """Tabulated compaction equation of state (model.md §1.2)."""
 
     table: str
     interpolation: Literal["pchip", "linear"] = "pchip"
@@ -110,7 +110,7 @@ def _eos(arrays, interpolation, tension_modulus):
 
 
 class Friction(Strict):
-    """Power-law hydrodynamic mold friction (physics notes 1.3)."""
+    """Power-law hydrodynamic mold friction (model.md §1.3)."""
 
     model_config = pydantic.ConfigDict(populate_by_name=True)
     model: Literal["power_law"] = "power_law"
@@ -133,7 +133,7 @@ class Thermal(Strict):
 
 
 class Fibers(Strict):
-    """Glass-fiber bundles and their orientation model (physics notes 1.4)."""
+    """Glass-fiber bundles and their orientation model (model.md §1.4)."""
 
     volume_fraction: float = pydantic.Field(gt=0, lt=1)
     length: Q("length", gt=0)

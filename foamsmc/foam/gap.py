@@ -1,6 +1,6 @@
 """Through the gap: where the 3D flow departs from plug flow.
 
-The 1D model (physics notes 3) assumes plug flow: U_x uniform between the molds. smcFoam
+The 1D model (model.md §3) assumes plug flow: U_x uniform between the molds. smcFoam
 resolves the gap, and the asymmetric temperature (the stack heated from below before the
 upper mold touches it) makes the viscosity vary by orders of magnitude through it, so the
 flow shears. This module takes the column of cells under a point x of the mold at each write

@@ -1,4 +1,4 @@
-"""Compaction equation of state of the SMC, p(rho), from a table (physics notes 1.2).
+"""Compaction equation of state of the SMC, p(rho), from a table (model.md §1.2).
 
 The table gives the mold pressure over the Hencky strain E = ln(h/h0) measured at
 100 % mold coverage, where nothing flows sideways, so that rho/rho0 = h0/h and

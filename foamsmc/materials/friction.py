@@ -1,4 +1,4 @@
-"""Hydrodynamic power-law mold friction (physics notes 1.3 and 4).
+"""Hydrodynamic power-law mold friction (model.md §1.3 and 4).
 
     tau = -lambda (|v_s|/v0)^(m-1) v_s
 
@@ -45,7 +45,7 @@ def friction_stress_vector(v_s, lam, m, v0, v_floor=None):
 
 
 def wall_slip_speed(u_c, eta_over_delta, lam, m, v0, v_floor=None, tol=1e-12, maxiter=50):
-    """Slip speed |u_s| at a wall face from the cell-centre speed |u_c| (physics notes 4).
+    """Slip speed |u_s| at a wall face from the cell-centre speed |u_c| (model.md §4).
 
     Solves the face balance lambda_eff(u_s) u_s = (eta/delta)(u_c - u_s), i.e.
     lambda v0^(1-m) u_s^m + (eta/delta) u_s = (eta/delta) u_c, by Newton.

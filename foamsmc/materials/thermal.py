@@ -1,10 +1,10 @@
-"""Transverse heat conduction through the SMC with gap conductance (physics notes 3, 4, 6.5).
+"""Transverse heat conduction through the SMC with gap conductance (model.md §3, 4, 6.5).
 
 SI units throughout: lengths in m, times in s, temperatures in K,
 conductivity kappa in W/(m K), gap conductance k in W/(m^2 K), density in
 kg/m^3, specific heat c_p in J/(kg K).
 
-Sign convention (physics notes 4): at a mold contact the heat flux *into*
+Sign convention (model.md §4): at a mold contact the heat flux *into*
 the SMC is k (T_M - T), i.e. -kappa dT/dn = k (T - T_M) with n the outward
 normal of the SMC.
 
@@ -50,7 +50,7 @@ def fourier_number_closing(t, h0, hdot, kappa, rho, cp):
     """Fo(t) = kappa t / (rho c_p h0 h(t)) for a gap closing at constant speed, h = h0 + hdot t.
 
     Exact: int_0^t dt'/(h0 + hdot t')^2 = t / (h0 h(t)).  This is the form
-    the paper writes in its average-temperature formula (physics notes 3).
+    the paper writes in its average-temperature formula (model.md §3).
     """
     t = np.asarray(t, dtype=float)
     return kappa * t / (rho * cp * h0 * (h0 + hdot * t))

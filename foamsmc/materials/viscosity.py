@@ -1,4 +1,4 @@
-"""Paste viscosity of the SMC (physics notes 1.1 and 1.4).
+"""Paste viscosity of the SMC (model.md §1.1 and 1.4).
 
 All functions are vectorised over numpy arrays and work in SI units:
 viscosities in Pa s, shear rates in 1/s, temperatures in K.

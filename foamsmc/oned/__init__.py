@@ -1,4 +1,4 @@
-"""The 1D macroscale press-rheometer model (physics notes 3).
+"""The 1D macroscale press-rheometer model (model.md §3).
 
 - :mod:`.model`       the discrete equations and one implicit step
 - :mod:`.temperature` the charge temperature (closed form or through-thickness conduction)

@@ -1,4 +1,4 @@
-"""The 1D macroscale press-rheometer model (physics notes 3): one implicit time step.
+"""The 1D macroscale press-rheometer model (model.md §3): one implicit time step.
 
 Thickness-averaged plug flow along x in [0, X(t)], no shear, no vorticity:
 
@@ -169,7 +169,7 @@ class Model:
         Axx, Axxxx = s.A[:, 0], A4[:, 0]
         with np.errstate(invalid="ignore"):  # a Newton trial may invert a cell: rejected by the caller
             p = self.eos.pressure(rho, self.rho0)
-        # planar components of the viscosity tensor (physics notes 1.4)
+        # planar components of the viscosity tensor (model.md §1.4)
         V_xxxx = 4.0 / 3.0 * eta + eta2 * (Axxxx - Axx / 3.0)
         V_xxzz = -2.0 / 3.0 * eta
         V_zzxx = -2.0 / 3.0 * eta - eta2 * Axx / 3.0

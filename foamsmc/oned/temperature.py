@@ -1,4 +1,4 @@
-"""Temperature of the charge in the 1D model (physics notes 3).
+"""Temperature of the charge in the 1D model (model.md §3).
 
 In plug flow every material point of the charge has touched both molds for the
 same time, so the temperature depends on time (and on z) but not on x.  Two

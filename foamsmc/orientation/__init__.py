@@ -1,4 +1,4 @@
-"""Fiber orientation and anisotropic viscosity (physics notes 1.4).
+"""Fiber orientation and anisotropic viscosity (model.md §1.4).
 
 Modules
 -------
@@ -8,7 +8,7 @@ closures
 jeffery
     Jeffery / Folgar-Tucker rate ``jeffery_rate``, ``velocity_gradient_parts``,
     the ``integrate`` helper, ``project_physical`` and the exact planar
-    elongation solution ``planar_elongation_exact`` (physics notes 6.1).
+    elongation solution ``planar_elongation_exact`` (model.md §6.1).
 stress
     The one stress form sigma = -p I + 2 eta D' + eta2 (A4:D - (A:D) I / 3):
     ``fiber_stress``, ``stress``, ``viscosity_tensor``, ``planar_components``.

@@ -1,4 +1,4 @@
-"""Fourth-order closure approximations A4 = closure(A) (physics notes 1.4).
+"""Fourth-order closure approximations A4 = closure(A) (model.md §1.4).
 
 Every closure takes a symmetric second-order orientation tensor ``A`` of shape
 (..., 3, 3) with tr A = 1 and returns A4 of shape (..., 3, 3, 3, 3), batched
@@ -16,7 +16,7 @@ For quadratic and hybrid the other contraction A4_ikjk is (A.A)_ij resp. a
 mix, not A_ij.  Only the quadratic closure, and hence the hybrid one (f = 1
 when det A = 0), keep a planar A (A_zz = 0) exactly planar, A4_ijzz = 0;
 linear gives A4_zzzz = -3/35 and IBOF small nonzero A4_xxzz, A4_zzzz
-(physics notes 1.4).
+(model.md §1.4).
 
 References
 ----------

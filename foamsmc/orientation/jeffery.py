@@ -1,4 +1,4 @@
-"""Jeffery / Folgar-Tucker evolution of the orientation tensor (physics notes 1.4, 6.1).
+"""Jeffery / Folgar-Tucker evolution of the orientation tensor (model.md §1.4, 6.1).
 
 Convention: L_ij = dv_i/dx_j, D = (L + L^T)/2, W = (L - L^T)/2, so that a fiber
 direction moving with a rigid rotation obeys p' = W.p.  All functions are
@@ -32,7 +32,7 @@ def jeffery_rate(A, L, xi=1.0, closure="ibof", C_I=0.0):
     (Jeffery 1922; Advani & Tucker 1987; Folgar & Tucker 1984, in the form
     of fiberoripy's ``folgar_tucker_ode``).
 
-    Sign: Meyer et al. 2022 print "W.A + A.W"; that is a typo (physics notes
+    Sign: Meyer et al. 2022 print "W.A + A.W"; that is a typo (docs/model.md
     1.4).  With D = 0 the correct form gives A(t) = R A0 R^T for the rotation
     R = exp(W t), which the printed one does not (it does not even keep A
     symmetric).  xi = 1 for long slender fibers; C_I = 0 (plain Jeffery) is
@@ -78,7 +78,7 @@ def integrate(A0, L, t_span, xi=1.0, closure="ibof", C_I=0.0, t_eval=None,
 
 
 def planar_elongation_exact(a):
-    """Exact closure-free A_xx and A_xxxx for planar elongation (physics notes 6.1).
+    """Exact closure-free A_xx and A_xxxx for planar elongation (model.md §6.1).
 
     Initially planar isotropic fibers (A = diag(1/2, 1/2, 0)), xi = 1,
     stretched by ``a`` in x and not at all in y: A_xx = a/(a + 1),

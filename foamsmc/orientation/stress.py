@@ -1,4 +1,4 @@
-"""Anisotropic viscous stress of the fiber suspension (physics notes 1.4).
+"""Anisotropic viscous stress of the fiber suspension (model.md §1.4).
 
 foamsmc uses ONE stress form in every solver:
 
@@ -6,7 +6,7 @@ foamsmc uses ONE stress form in every solver:
 
 D' = D - (tr D / 3) I.  The fiber part is contracted with D itself, not D'
 (the paper's sigma = -p I + V:D' disagrees with its own 1D reduction under
-compaction; physics notes 1.4).  Consequences: rods are stressed only by
+compaction; model.md §1.4).  Consequences: rods are stressed only by
 their own stretching rate, so a planar fiber state gives no fiber stress in
 pure z-compaction; and for a closure with A4_iikl = A_kl the fiber part is
 trace-free, so p is the mean stress.
@@ -36,7 +36,7 @@ def _s(x, n):
 
 
 def fiber_stress(A, A4, D, eta2):
-    """Fiber stress eta2 (A4:D - (1/3)(A:D) I), (A4:D)_ij = A4_ijkl D_kl (physics notes 1.4)."""
+    """Fiber stress eta2 (A4:D - (1/3)(A:D) I), (A4:D)_ij = A4_ijkl D_kl (model.md §1.4)."""
     A, A4, D = (np.asarray(x, dtype=float) for x in (A, A4, D))
     A4D = np.einsum("...ijkl,...kl->...ij", A4, D)
     AD = np.einsum("...kl,...kl->...", A, D)
@@ -44,7 +44,7 @@ def fiber_stress(A, A4, D, eta2):
 
 
 def stress(p, eta, eta2, A, A4, D):
-    """Total stress sigma = -p I + 2 eta D' + eta2 (A4:D - (1/3)(A:D) I) (physics notes 1.4)."""
+    """Total stress sigma = -p I + 2 eta D' + eta2 (A4:D - (1/3)(A:D) I) (model.md §1.4)."""
     D = np.asarray(D, dtype=float)
     return -_s(p, 2) * _I + 2.0 * _s(eta, 2) * deviator(D) + fiber_stress(A, A4, D, eta2)
 
@@ -75,7 +75,7 @@ class PlanarViscosity(NamedTuple):
 
 
 def planar_components(eta, eta2, A_xx, A_xxxx):
-    """The four planar plug-flow components of :func:`viscosity_tensor` (physics notes 1.4):
+    """The four planar plug-flow components of :func:`viscosity_tensor` (model.md §1.4):
 
     V_xxxx = 4/3 eta + eta2 (A_xxxx - A_xx/3),  V_xxzz = -2/3 eta,
     V_zzxx = -2/3 eta - eta2 A_xx/3,             V_zzzz = 4/3 eta,

@@ -46,7 +46,7 @@
 
     // Fiber stress, explicit (it is ~2500 times the paste's viscous stress).
     // Its isotropic part -eta2 (A:D)/3 I is left to the pressure: the SMC is
-    // incompressible, so p here is p + eta2 (A:D)/3 of physics notes 1.4 and
+    // incompressible, so p here is p + eta2 (A:D)/3 of model.md §1.4 and
     // the stress on the molds, -p I + tau + eta2 A4:D, is the same. (Lagging
     // by one outer iteration, that part acts like an explicit pressure
     // gradient of ~800 times the viscous stress, and the iterations diverged.)

@@ -6,7 +6,7 @@ Application
     smcFoam
 
 Description
-    Compression molding of SMC (Meyer et al. 2022, physics notes 4): two
+    Compression molding of SMC (Meyer et al. 2022, model.md §4): two
     incompressible phases smc/air (VOF, interFoam's alpha equation), laminar,
     the SMC with the crossWLF viscosity, no gravity and no surface tension
     needed (g and sigma are read and may be 0), the energy equation

@@ -1,6 +1,6 @@
 # A tiny press-rheometer strip for the smcFoam tests: 200 mm tool, 150 mm stack, 4.5 mm gap,
 # closing at 1 mm/s. The tests make the paste Newtonian and isothermal by overrides
-# (material.viscosity.n=1, alpha1=0) to compare with the exact squeeze flows (physics notes 6).
+# (material.viscosity.n=1, alpha1=0) to compare with the exact squeeze flows (model.md §6).
 name: tiny_strip
 description: 2D strip of 40 x 6 cells for the smcFoam tests
 

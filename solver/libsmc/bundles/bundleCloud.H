@@ -6,7 +6,7 @@ Class
 
 Description
     Fiber bundles as chains of straight, inextensible segments carried by the
-    SMC (physics notes 5; paper section 3.2), read from constant/bundles.csv
+    SMC (model.md §5; paper section 3.2), read from constant/bundles.csv
     (foamsmc build-case) or from <time>/bundles.csv on a restart.
 
     Motion: the overdamped, stiff-drag limit. Every node moves with the
@@ -15,7 +15,7 @@ Description
     segment lengths (Newton on the link multipliers, tridiagonal). A
     straight chain in a linear flow then rotates as
     pdot = (I - p p).L.p (Jeffery with xi = 1), which is what point drag at
-    the segment centres gives whatever the two resistances (physics notes 5).
+    the segment centres gives whatever the two resistances (model.md §5).
 
     Matrix velocity at a point: Gaussian-weighted moving least squares over
     the cells within the search radius r (weights alpha_i V_i

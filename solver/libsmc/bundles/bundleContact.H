@@ -5,7 +5,7 @@ Class
     Foam::bundleContact
 
 Description
-    Contact between fiber bundles (physics notes 5; paper section 3.2): the
+    Contact between fiber bundles (model.md §5; paper section 3.2): the
     segments are cylinders of the bundles' radius R; two segments closer
     than 2R overlap, and the thin matrix film between two segments shears.
 

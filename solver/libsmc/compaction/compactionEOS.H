@@ -6,7 +6,7 @@ Class
     Foam::compactionEOS
 
 Description
-    The compaction equation of state of the SMC (physics notes 1.2;
+    The compaction equation of state of the SMC (model.md §1.2;
     foamsmc/materials/compaction.py): the density rho = rho0 exp(-E(p)) from
     the Hencky strain E = ln(rho0/rho) <= 0 at which the material card's
     curve p(E) reaches the pressure p. build-case samples the card's

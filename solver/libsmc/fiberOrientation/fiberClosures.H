@@ -8,7 +8,7 @@ Namespace
 Description
     Fourth-order closures of the fiber orientation tensor, evaluated as the
     contraction (A4:D)_ij = A4_ijkl D_kl with a symmetric D, which is all the
-    orientation equation and the fiber stress need (physics notes 1.4;
+    orientation equation and the fiber stress need (model.md §1.4;
     foamsmc/orientation/closures.py, the same formulas and coefficients):
 
         linear    A4 = -3/35 S(I x I) + 6/7 S(I x A)          (Hand 1962)

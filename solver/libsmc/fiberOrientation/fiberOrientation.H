@@ -6,7 +6,7 @@ Class
     Foam::fiberOrientation
 
 Description
-    The fiber orientation model of the SMC (physics notes 1.4), read from
+    The fiber orientation model of the SMC (model.md §1.4), read from
     constant/orientationProperties: the second-order orientation tensor A
     follows Jeffery's equation with the optional Folgar-Tucker term,
 
@@ -16,7 +16,7 @@ Description
 
         sigma_f = eta2 (A4:D - (A:D)/3 I),   eta2 = eta2Ratio eta,
 
-    to the paste's (the form physics notes 1.4 fixes for every solver).
+    to the paste's (the form model.md §1.4 fixes for every solver).
     With eta2/eta ~ 2500 the explicit fiber stress needs stabilising in the
     momentum equation: both-sides diffusion with the tensor diffusivity
     eta_s = stabilisation eta2 (A + stabilisationIsotropic I)

@@ -6,7 +6,7 @@ Class
     Foam::pressController
 
 Description
-    The virtual press of smcFoam, mirroring foamsmc/press.py (physics notes
+    The virtual press of smcFoam, mirroring foamsmc/press.py (docs/model.md
     2.1, docs/press.md), read from constant/pressProperties.
 
     Velocity mode (all controllers, until F reaches maxForce): the closing

@@ -10,7 +10,7 @@ Description
     the start time, from startTime to endTime in steps of deltaT, writing
     <time>/bundles.csv and VTK/bundles_<time>.vtk at the write times. The
     mesh does not move. For verifying the bundle kinematics against exact
-    solutions (simple shear, planar elongation: physics notes 5 and 6.1)
+    solutions (simple shear, planar elongation: model.md §5 and 6.1)
     and for timing the bundle work alone.
 
 \*---------------------------------------------------------------------------*/

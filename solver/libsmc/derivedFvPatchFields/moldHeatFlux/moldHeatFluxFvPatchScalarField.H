@@ -10,7 +10,7 @@ Group
 
 Description
     Heat exchange of the SMC with a mold of fixed temperature through a gap
-    conductance k (physics notes 4), on the SMC fraction alpha_f of the face
+    conductance k (model.md §4), on the SMC fraction alpha_f of the face
     (air faces are adiabatic):
 
         -kappa dT/dn = alpha_f k (T - Tmold),       n the outward normal.

@@ -9,7 +9,7 @@ Group
     grpWallBoundaryConditions
 
 Description
-    Mold wall with hydrodynamic power-law friction on the SMC (physics notes
+    Mold wall with hydrodynamic power-law friction on the SMC (docs/model.md
     1.3 and 4; foamsmc/materials/friction.py):
 
         traction on the SMC = -lambda (|u_s|/v0)^(m-1) u_s,

@@ -13,7 +13,7 @@ Description
         eta0(T)    = D1 exp(-alpha1 (T - Tstar)/(alpha2 + T - Tstar)),
         nu         = eta/rho.
 
-    sr is the equivalent shear rate of the physics notes, sqrt(2 D':D') with
+    sr is the equivalent shear rate of the docs/model.md, sqrt(2 D':D') with
     the deviator D' = D - tr(D)/3 I (deviatoricStrainRate), in the cells and
     on the boundary faces. OpenFOAM's strainRate() = sqrt(2 D:D) also counts
     the compaction rate tr(D) of a compressible SMC: sqrt(1.5) times sr in
