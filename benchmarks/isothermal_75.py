@@ -2,7 +2,7 @@
 charge at one temperature, so that no thickness average of the temperature separates the
 models and only the plug-flow assumption is left (docs/foam.md). One smcFoam run (1 rank,
 about a minute) and one 1D run per row; prints the table of docs/foam.md and writes each
-comparison figure to OUT/<name>/compare.png.
+comparison figure to OUT/<name>/compare/compare.png.
 
 Run: .venv/bin/python benchmarks/isothermal_75.py [OUT]   (after ./Allrun or ./Alltest, with
 the OpenFOAM environment: source etc/openfoam.sh; setup_openfoam; a few minutes)"""
@@ -36,10 +36,12 @@ def main(out: Path) -> None:
                               f"numerics.foam.press_sensitivity={sensitivity}")]) == 0
         assert foamsmc(["run", str(d / "foam"), "-q"]) == 0
         assert foamsmc(["post", str(d / "foam"), "--no-oned"]) == 0
-        assert foamsmc(["oned", CASE, "-q", "-o", str(d / "oned"), *sets(*physics)]) == 0
+        assert foamsmc(["oned", CASE, "-q", "-o", str(d / "oned"), "--overwrite",
+                        *sets(*physics)]) == 0
         assert foamsmc(["compare", str(d / "oned"), str(d / "foam"), "--label", "1D",
-                        "--label", "smcFoam", "--case", CASE, "-o", str(d)]) == 0
-        one, three = list(csv.DictReader((d / "compare.csv").open()))
+                        "--label", "smcFoam", "--case", CASE, "-o", str(d / "compare"),
+                        "--overwrite"]) == 0
+        one, three = list(csv.DictReader((d / "compare" / "compare.csv").open()))
 
         def pair(key: str, fmt: str = ".3f") -> str:
             cell = [r.get(key) or "" for r in (three, one)]

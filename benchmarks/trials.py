@@ -38,7 +38,8 @@ def variant(case: str, out: Path, physics: list[str]) -> dict[str, str]:
     if not (d / "oned" / "timeseries.csv").is_file():
         assert foamsmc(["oned", case, "-q", "-o", str(d / "oned"), *sets(*physics)]) == 0
     assert foamsmc(["compare", str(d / "oned"), str(d / "foam"), "--label", "1D",
-                    "--label", "smcFoam", "--case", case, "-o", str(d / "compare")]) == 0
+                    "--label", "smcFoam", "--case", case, "-o", str(d / "compare"),
+                    "--overwrite"]) == 0
     with open(d / "compare" / "compare.csv") as fh:
         runs = {r["run"]: r for r in csv.DictReader(fh)}
     c = load_case(d / "foam" / "case.yaml")

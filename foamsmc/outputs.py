@@ -20,6 +20,10 @@ from typing import Iterator, Sequence
 from foamsmc.errors import InputError
 
 
+#: Marks a folder of results foamsmc wrote as a whole (what --overwrite may replace).
+MARK = ".foamsmc-results"
+
+
 class Outputs:
     """A command's output folder (``files`` None: the whole folder is the command's) or
     ``files`` within a folder shared with other commands."""
@@ -39,7 +43,14 @@ class Outputs:
             raise InputError(f"'{parent}' is a file, so no folder can be made under it", **where)
         if not os.access(parent, os.W_OK | os.X_OK):
             raise InputError(f"'{parent}' cannot be written", **where)
-        if self.overwrite or not f.is_dir():
+        if not f.is_dir():
+            return
+        if self.overwrite:
+            if self.files is None and not (f / MARK).is_file() and \
+                    any(p.is_dir() for p in f.iterdir()):
+                raise InputError("holds folders foamsmc did not write there; --overwrite "
+                                 "replaces only a results folder of foamsmc's (give a new or "
+                                 "empty folder)", **where)
             return
         taken = ([n for n in self.files if (f / n).exists()] if self.files is not None
                  else [p.name for p in f.iterdir()][:1])
@@ -70,6 +81,7 @@ class Outputs:
                     shutil.rmtree(target)          # a sub-folder of results (post's oned/)
                 os.replace(p, target)
             return
+        (tmp / MARK).write_text("results written by foamsmc; --overwrite may replace this folder\n")
         old = None
         if self.folder.exists():                  # --overwrite: keep the old until the swap
             old = self.folder.with_name(f".{self.folder.name}.old")

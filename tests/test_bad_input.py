@@ -354,3 +354,19 @@ def test_fits_refuse_degenerate_options_and_data(tmp_path, capsys, data_dir, arg
     err = capsys.readouterr().err
     assert expect in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_overwrite_replaces_only_a_results_folder(tmp_path, capsys):
+    """--overwrite replaces what foamsmc wrote as a whole, never a folder with other things in
+    it (`-o .` in a project folder would have lost everything in it)."""
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "timeseries.csv").write_text("t_s,F_kN\n0,1\n1,2\n")
+    home = tmp_path / "home"
+    (home / "my_project").mkdir(parents=True)
+    assert main(["compare", str(run), "-o", str(home), "--overwrite"]) == 2
+    assert "did not write" in capsys.readouterr().err and (home / "my_project").is_dir()
+    out = tmp_path / "cmp"
+    assert main(["compare", str(run), "-o", str(out)]) == 0
+    assert main(["compare", str(run), "-o", str(out), "--overwrite"]) == 0     # its own: replaced
+    assert (out / "compare.csv").is_file()
