@@ -134,7 +134,8 @@ def results_figure(runs: list[tuple[str, dict]], case=None):
               title="fiber orientation", ylim=(0, 1))
     for a in ax:
         a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
+        if a.get_legend_handles_labels()[0]:       # a run without sensors or orientation
+            a.legend(fontsize=7)
     if case is not None:
         fig.suptitle(case.description or case.name, fontsize=10)
     return fig

@@ -142,7 +142,7 @@ def test_eos_table_from_csv_file(tmp_path):
     m = load_material(path)
     assert m.eos.pressure_of_strain(-0.2) == pytest.approx(10e6)
     (tmp_path / "eos.csv").write_text("hencky_strain,pressure_MPa\n0,0\n-0.1,oops\n")
-    with pytest.raises(InputError, match=r"eos.csv:3.*pressure_MPa.*expected a number"):
+    with pytest.raises(InputError, match=r"eos.csv:3.*pressure_MPa.*expected a finite number"):
         load_material(path)
 
 
