@@ -41,7 +41,10 @@ def run(case: str, out: Path, name: str, overrides: list[str]) -> dict[str, floa
     d = out / name
     if not (d / "postProcessing" / "press.dat").is_file():     # a variant already run is kept
         assert foamsmc(["build-case", case, "-o", str(d), "--overwrite", *sets(*overrides)]) == 0
-        rc = foamsmc(["run", str(d), "-q"])
+        try:
+            rc = foamsmc(["run", str(d), "-q"])
+        except SystemExit as exc:          # a failed or stopped run: compare what it wrote
+            rc = exc.code
         if rc != 0:
             print(f"{name}: the run failed (exit {rc}); compared up to its last step")
     p = read_press_dat(d / "postProcessing" / "press.dat")
