@@ -49,15 +49,15 @@ def _at_least(n: int):
 # ---------------------------------------------------------------- fit
 def _fit(a, name: str, run) -> None:
     """Run a fit into a temporary folder; its NAME_fit.* join the output folder at the end."""
+    import numpy as np
     out = Outputs(a.output, files=[f"{name}_fit{e}" for e in (".yaml", ".png", ".txt")],
                   overwrite=a.overwrite)
-    import numpy as np
     with out.writing() as tmp:
         try:
             result = run(tmp)
+        except InputError:
+            raise
         except (ValueError, ArithmeticError, IndexError, np.linalg.LinAlgError) as exc:
-            if isinstance(exc, InputError):
-                raise
             raise InputError(f"the data cannot determine the {name} fit ({exc}); nothing was "
                              "written", file=" ".join(map(str, a.csv if isinstance(a.csv, list)
                                                           else [a.csv]))) from None

@@ -17,6 +17,26 @@ import numpy as np
 from foamsmc.errors import InputError
 
 
+def read_text(path: Path, hint: str) -> str:
+    """A user's text file as UTF-8 (a byte-order mark accepted); other bytes are an
+    InputError naming the file, the line and ``hint`` (what to do about it)."""
+    raw = path.read_bytes()
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not text (not UTF-8 at byte {exc.start}); {hint}", file=str(path),
+                         line=raw[:exc.start].count(b"\n") + 1) from None
+
+
+def finite_number(text: str) -> float | None:
+    """``text`` as a finite number, None if it is not one (nan, inf, a word)."""
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
 def read_csv(path: str | Path, required: list[str] | None = None, *,
              prefix_columns: list[str] | None = None, text_columns: tuple[str, ...] = (),
              empty_as_nan: bool = False) -> dict[str, np.ndarray]:
@@ -32,12 +52,7 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
     if not path.is_file():
         raise InputError("no such file", file=str(path))
     rows, header, header_line = [], None, None
-    raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8-sig")                 # a byte-order mark is accepted
-    except UnicodeDecodeError as exc:
-        raise InputError(f"not UTF-8 text (byte {exc.start}); save the table as UTF-8 CSV",
-                         file=str(path), line=raw[:exc.start].count(b"\n") + 1) from None
+    text = read_text(path, "save the table as UTF-8 CSV")
     with io.StringIO(text, newline="") as fh:
         for lineno, row in enumerate(csv.reader(fh), start=1):
             if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
@@ -57,11 +72,8 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
                 if name in text_columns or (empty_as_nan and cell == ""):
                     values.append(cell if name in text_columns else np.nan)
                     continue
-                try:
-                    v = float(cell)
-                except ValueError:
-                    v = None
-                if v is None or not math.isfinite(v):
+                v = finite_number(cell)
+                if v is None:
                     raise InputError(f"column '{name}': expected a finite number, got {cell!r}",
                                      file=str(path), line=lineno)
                 values.append(v)

@@ -44,7 +44,6 @@ def characterization_report(data: Path, outdir: Path, card: str = "UPPH-GF-SMC",
     _models_figure(material).savefig(outdir / "material_models.png", dpi=150)
     report = outdir / "report.txt"
     report.write_text("\n\n".join(sections) + "\n")
-
     return report
 
 

@@ -13,6 +13,7 @@ import pydantic
 import yaml
 
 from foamsmc.errors import InputError
+from foamsmc.tables import read_text
 
 Model = TypeVar("Model", bound=pydantic.BaseModel)
 
@@ -59,12 +60,7 @@ class Document:
         path = Path(path)
         if not path.is_file():
             raise InputError("no such file", file=str(path))
-        try:
-            text = path.read_bytes().decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            line = path.read_bytes()[:exc.start].count(b"\n") + 1
-            raise InputError(f"not UTF-8 text (byte {exc.start}); a YAML file must be "
-                             "UTF-8", file=str(path), line=line) from None
+        text = read_text(path, "a YAML file must be UTF-8")
         try:
             node = yaml.compose(text, Loader=yaml.SafeLoader)
             data = yaml.safe_load(text)

@@ -358,13 +358,13 @@ def fiber_stress_ratio(case: Case) -> float:
 
 #: Files a user may edit or a run rewrites (Allrun sets startFrom, run --np the decomposition)
 #: and that edited differ from case.yaml harmlessly; the others must match it.
-EDITABLE = ("system/decomposeParDict", "Allrun", "Allclean", "0/alpha.smc.orig")
+EDITABLE = ("system/decomposeParDict", "Allrun", "Allclean")
 
 
 def edited_files(case_dir: str | Path, case: Case) -> list[str]:
     """The case's dictionaries that no longer are what its case.yaml gives (edited by hand
-    after build-case): post's summary and 1D overlay describe case.yaml, not them."""
-    import re
+    after build-case): post's summary and 1D overlay describe case.yaml, not them. Fields
+    in 0/ are left out (setFields and the solver's restarts rewrite them)."""
     d = Path(case_dir)
     start = re.compile(r"^startFrom\s+\w+;.*$", re.M)
     out = []

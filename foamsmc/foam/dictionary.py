@@ -5,10 +5,10 @@ InputError naming the file and the key."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from foamsmc.errors import InputError
+from foamsmc.tables import finite_number
 
 
 def read(path: str | Path):
@@ -38,10 +38,7 @@ def entry(path: str | Path, key: str) -> str:
 def number(path: str | Path, key: str) -> float:
     """A top-level entry that must be a finite number."""
     raw = entry(path, key)
-    try:
-        value = float(raw)
-    except ValueError:
-        value = float("nan")
-    if not math.isfinite(value):
+    value = finite_number(raw)
+    if value is None:
         raise InputError(f"expected a number, got {raw!r}", file=str(path), key=key)
     return value

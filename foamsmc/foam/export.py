@@ -62,9 +62,8 @@ def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = N
                          file=str(case_dir))
     state = run_state(case_dir)
     if time is None:
-        if state.latest_decomposed is not None and (
-                state.latest is None or state.latest_decomposed > state.latest):
-            raise InputError(state.warnings()[-1] + " (or give --time)", file=str(case_dir))
+        if state.decomposed_ahead:
+            raise InputError(state.decomposed_note() + " (or give --time)", file=str(case_dir))
         if not state.latest:
             raise InputError("the run has written no time after t = 0 (run it first: "
                              "foamsmc run DIR; --time 0 exports the initial orientation)",

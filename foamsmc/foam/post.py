@@ -11,7 +11,6 @@ A run with bundles adds their results (foamsmc.bundles.results).
 
 from __future__ import annotations
 
-import math
 import sys
 import warnings
 from pathlib import Path
@@ -20,6 +19,7 @@ import numpy as np
 
 from foamsmc import history, units
 from foamsmc.errors import InputError
+from foamsmc.tables import finite_number, read_text
 
 #: Columns press.dat must have (besides p_<sensor>).
 REQUIRED = ("t", "h", "hdot", "F", "mode", "smcMass", "smcOut")
@@ -46,12 +46,7 @@ def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
     if not path.is_file():
         raise InputError("no such file: has smcFoam run? (foamsmc run DIR)", file=str(path))
     header, rows = None, []
-    content = path.read_bytes()
-    try:
-        text = content.decode()
-    except UnicodeDecodeError as exc:
-        raise InputError("not text: the file is corrupted (binary data)", file=str(path),
-                         line=content[:exc.start].count(b"\n") + 1) from None
+    text = read_text(path, "the file is corrupted (binary data)")
     lines = text.splitlines()
     if lines and not text.endswith("\n"):
         # the line being written when the run was killed: all before it is kept
@@ -85,7 +80,7 @@ def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
         if name == "mode":
             cols[name] = np.array(raw)
             continue
-        bad = next((n for n, vals in rows if not _is_number(vals[j])), None)
+        bad = next((n for n, vals in rows if finite_number(vals[j]) is None), None)
         if bad is not None:
             raise InputError(f"column '{name}': not a finite number (the run diverged, or "
                              "the file is corrupted)", file=str(path), line=bad)
@@ -105,13 +100,6 @@ def last_line_of_each_time(t: np.ndarray) -> np.ndarray:
             kept.pop()
         kept.append(i)
     return np.array(kept, dtype=int)
-
-
-def _is_number(s: str) -> bool:
-    try:
-        return math.isfinite(float(s))
-    except ValueError:
-        return False
 
 
 def switch_time(data: dict[str, np.ndarray]) -> float | None:
@@ -244,6 +232,7 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     SMC lost through the vent reaches :data:`MAX_VENT_LOSS` of the initial mass.
     """
     from foamsmc.config.case import load_case
+    from foamsmc.foam.build import edited_files
     from foamsmc.foam.run import run_state
     from foamsmc.outputs import Outputs
     d = Path(case_dir)
@@ -252,19 +241,17 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
                          file=str(d))
     case = load_case(d / "case.yaml")
     data = read_press_dat(d / "postProcessing" / "press.dat")
-    state = run_state(d)
-    from foamsmc.foam.build import edited_files
+    notes = run_state(d).warnings()
     edited = edited_files(d, case)
     if edited:
-        state.notes.append(f"{', '.join(edited)} differ from what case.yaml gives (edited "
-                           "after build-case?): the summary and the 1D overlay describe "
-                           "case.yaml")
-    for w in state.warnings():
+        notes.append(f"{', '.join(edited)} differ from what case.yaml gives (edited after "
+                     "build-case?): the summary and the 1D overlay describe case.yaml")
+    for w in notes:
         print(f"foamsmc: warning: {d}: {w}", file=sys.stderr)
     # written beside DIR/results, replacing its files only once all are written (exports stay)
     results = Outputs(d / "results", files=[], overwrite=True)
     with results.writing() as out:
-        _write_results(d, case, data, state, out, oned)
+        _write_results(d, case, data, notes, out, oned)
     out = d / "results"
     if vent_loss(data) >= MAX_VENT_LOSS:
         warnings.warn(f"{d}: {vent_loss(data) * 100:.3f} % of the SMC left through the vent "
@@ -272,7 +259,7 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     return out
 
 
-def _write_results(d: Path, case, data, state, out: Path, oned: bool) -> None:
+def _write_results(d: Path, case, data, notes: list[str], out: Path, oned: bool) -> None:
     from foamsmc import plots
     from foamsmc.oned import output
     fr = frame(data)
@@ -301,7 +288,7 @@ def _write_results(d: Path, case, data, state, out: Path, oned: bool) -> None:
     if (d / "constant" / "bundleProperties").is_file():      # a run with bundles (issue 6)
         from foamsmc.bundles import results as bundle_results
         text += "\n" + "\n".join(bundle_results.post(d, case, data, out))
-    text += "".join(f"\n  WARNING: {w}" for w in state.warnings())
+    text += "".join(f"\n  WARNING: {w}" for w in notes)
     (out / "summary.txt").write_text(text + "\n")
 
 

@@ -208,22 +208,29 @@ class RunState:
     latest_decomposed: float | None
     finished: bool
     running: bool
-    notes: list[str] = dataclasses.field(default_factory=list)   # further warnings
+
+    @property
+    def decomposed_ahead(self) -> bool:
+        """The latest times are in processor*/ only (not reconstructed)."""
+        return self.latest_decomposed is not None and (
+            self.latest is None or self.latest_decomposed > self.latest)
 
     def warnings(self) -> list[str]:
         """What a user reading the results must know (empty for a finished run)."""
-        out = list(self.notes)
+        out = []
         if self.running:
             out.append("a run of this case is going on: these are its results so far")
         elif not self.finished:
             out.append("the run is unfinished (its solver log does not end with 'End': "
                        "stopped, failed or not started)")
-        if (self.latest_decomposed is not None
-                and (self.latest is None or self.latest_decomposed > self.latest)):
-            out.append(f"times up to {self.latest_decomposed:g} s are only in processor*/ "
-                       "(not reconstructed): foamsmc run DIR --resume finishes the run, or "
-                       "reconstructPar -newTimes in DIR")
+        if self.decomposed_ahead:
+            out.append(self.decomposed_note())
         return out
+
+    def decomposed_note(self) -> str:
+        return (f"times up to {self.latest_decomposed:g} s are only in processor*/ (not "
+                "reconstructed): foamsmc run DIR --resume finishes the run, or reconstructPar "
+                "-newTimes in DIR")
 
 
 def run_state(case_dir: str | Path) -> RunState:
@@ -235,13 +242,10 @@ def run_state(case_dir: str | Path) -> RunState:
     except (InputError, OSError):
         app = "smcFoam"
     lines = [ln.strip() for ln in tail(d / f"log.{app}", 5).splitlines() if ln.strip()]
-    lock = d / LOCK
-    try:
-        running = _alive(int(lock.read_text().split()[0]))
-    except (OSError, ValueError, IndexError):
-        running = False
+    holder = _lock_holder(d / LOCK)
     return RunState(max(root, default=None), max(dec, default=None),
-                    "End" in lines, running)   # parallel: "Finalising parallel run" after it
+                    "End" in lines,          # parallel: "Finalising parallel run" after it
+                    holder is not None and _alive(holder))
 
 
 def _case_dir(case_dir: str | Path) -> Path:
@@ -254,7 +258,6 @@ def _case_dir(case_dir: str | Path) -> Path:
             raise InputError(f"{needed} is missing (build the case anew: foamsmc build-case "
                              "--overwrite)", file=str(d))
     return d
-
 
 
 def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
@@ -374,10 +377,7 @@ def case_lock(d: Path):
             fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
             break
         except FileExistsError:
-            try:
-                pid = int(lock.read_text().split()[0])
-            except (OSError, ValueError, IndexError):
-                pid = None
+            pid = _lock_holder(lock)
             if pid is not None and _alive(pid):
                 raise InputError(f"a run of this case is going on (process {pid}, lock "
                                  f"{lock}); wait for it or stop it first", file=str(d)) from None
@@ -392,6 +392,14 @@ def case_lock(d: Path):
         yield
     finally:
         lock.unlink(missing_ok=True)
+
+
+def _lock_holder(lock: Path) -> int | None:
+    """The process id written in a case's lock, None if there is none or it is unreadable."""
+    try:
+        return int(lock.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 def _alive(pid: int) -> bool:
@@ -443,12 +451,12 @@ def run_case(case_dir: str | Path, np: int | None = None, resume: bool = False,
 
 def expected_end(d: Path, end: float, after: float) -> float:
     """When the run will likely end: the 1D model's switch of the same case plus
-    ``after`` (a second or two of compute), else ``end`` (endTime); the progress bar's
-    total until the solver's own switch replaces it."""
+    ``after`` (the 1D model solved only to its switch: about a second), else ``end``
+    (endTime); the progress bar's total until the solver's own switch replaces it."""
     try:
         from foamsmc.config.case import load_case
         from foamsmc.oned import run
-        r = run(load_case(d / "case.yaml"), progress=False)
+        r = run(load_case(d / "case.yaml", ["output.end_after_switch=1 ms"]), progress=False)
     except Exception:                  # any case the 1D model cannot run: endTime
         return end
     return min(end, r.t_switch + after) if r.t_switch is not None else end

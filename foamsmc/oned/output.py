@@ -76,17 +76,21 @@ def unit_of(key: str) -> str | None:
     return UNITS.get(key)
 
 
+def _suffix(unit: str) -> str:
+    return unit.replace("/", "_per_")
+
+
 def column_name(key: str) -> str:
     unit = unit_of(key)
-    return key if unit is None else f"{key}_{unit.replace('/', '_per_')}"
+    return key if unit is None else f"{key}_{_suffix(unit)}"
 
 
 def column_key(name: str) -> str:
     """The key of a CSV column written by :func:`column_name`; an older run's plain key is
     its own key."""
-    for unit in {"s", "mm", "mm_per_s", "kN", "degC", "g", "bar"}:
-        key = name[:-len(unit) - 1]
-        if name.endswith("_" + unit) and key and column_name(key) == name:
+    for suffix in {_suffix(u) for u in (*UNITS.values(), unit_of("p_"), unit_of("u_mean_"))}:
+        key = name[:-len(suffix) - 1]
+        if name.endswith("_" + suffix) and key and column_name(key) == name:
             return key
     return name
 

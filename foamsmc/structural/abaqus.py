@@ -38,15 +38,25 @@ def _lines(rows, fmt: str) -> str:
     return "".join(fmt.format(*r) for r in rows)
 
 
+def _element_distribution(name: str, kinds: str, default: str, labels: np.ndarray,
+                          values: np.ndarray) -> str:
+    """A ``*DISTRIBUTION`` of per-element values (a row of ``values`` per label) with its
+    ``*DISTRIBUTION TABLE`` of ``kinds`` and the default line Abaqus requires first."""
+    return (f"*DISTRIBUTION TABLE, NAME={name}_TABLE\n{kinds}\n"
+            f"*DISTRIBUTION, NAME={name}, LOCATION=ELEMENT, TABLE={name}_TABLE\n"
+            f", {default}\n"
+            + _lines(np.column_stack([labels, values]),
+                     "{:.0f}, " + ", ".join(["{:.9g}"] * values.shape[1]) + "\n"))
+
+
 def write_deck(path: str | Path, points: np.ndarray, hexes: np.ndarray, A: np.ndarray,
                fiber_fraction: np.ndarray, smc: np.ndarray, title: str) -> Path:
     """Write the deck (see the module docstring). ``points`` (m, shape (p, 3)), ``hexes``
     (n, 8) node indices from 0 in VTK order (Abaqus's C3D8 order), ``A`` (n, 3, 3),
     ``fiber_fraction`` and ``smc`` (the SMC fraction) per element."""
     path = Path(path)
-    n = len(hexes)
     w, V = principal_axes(A)
-    labels = np.arange(1, n + 1)
+    labels = np.arange(1, len(hexes) + 1)
     in_smc = smc >= 0.5
     out = [f"*HEADING\n{title}\n** units: m (coordinates); orientation and fiber fraction "
            "dimensionless. Written by foamsmc export.\n",
@@ -63,19 +73,14 @@ def write_deck(path: str | Path, points: np.ndarray, hexes: np.ndarray, A: np.nd
     a, b = V[:, :, 0], V[:, :, 1]                 # a point on axis 1, one in the 1-2 plane
     out += ["** local axes: 1 = the main fiber direction (A's largest principal value), "
             "2 = the second\n",
-            "*DISTRIBUTION TABLE, NAME=FIBER_AXES_TABLE\nCOORD3D, COORD3D\n",
-            "*DISTRIBUTION, NAME=FIBER_AXES, LOCATION=ELEMENT, TABLE=FIBER_AXES_TABLE\n",
-            ", 1., 0., 0., 0., 1., 0.\n",
-            _lines(np.column_stack([labels, a, b])[in_smc],
-                   "{:.0f}, " + ", ".join(["{:.9g}"] * 6) + "\n"),
+            _element_distribution("FIBER_AXES", "COORD3D, COORD3D", "1., 0., 0., 0., 1., 0.",
+                                  labels[in_smc], np.column_stack([a, b])[in_smc]),
             "*ORIENTATION, NAME=FIBERS, DEFINITION=COORDINATES\nFIBER_AXES\n",
             "** principal values a1 >= a2 >= a3 of A (in the local axes) and the fiber volume "
             "fraction\n",
-            "*DISTRIBUTION TABLE, NAME=FIBER_STATE_TABLE\nRATIO, RATIO, RATIO, RATIO\n",
-            "*DISTRIBUTION, NAME=FIBER_STATE, LOCATION=ELEMENT, TABLE=FIBER_STATE_TABLE\n",
-            ", 0.333333333, 0.333333333, 0.333333333, 0.\n",
-            _lines(np.column_stack([labels, w, fiber_fraction])[in_smc],
-                   "{:.0f}, " + ", ".join(["{:.9g}"] * 4) + "\n"),
+            _element_distribution("FIBER_STATE", "RATIO, RATIO, RATIO, RATIO",
+                                  "0.333333333, 0.333333333, 0.333333333, 0.",
+                                  labels[in_smc], np.column_stack([w, fiber_fraction])[in_smc]),
             "** placeholders: replace with the analyst's homogenised SMC (e.g. from FIBER_STATE)\n"]
     for name, _ in sets:
         fibers = ", ORIENTATION=FIBERS" if name == "SMC" else ""

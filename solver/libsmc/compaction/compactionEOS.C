@@ -136,7 +136,8 @@ Foam::scalar Foam::compactionEOS::dStrainDp(const scalar p) const
 void Foam::compactionEOS::checkRange
 (
     const volScalarField& p,
-    const label celli
+    const label celli,
+    const scalar E
 ) const
 {
     // A strain |E| > 50 (the card's curve spans |E| < 0.5; exp overflows
@@ -144,7 +145,7 @@ void Foam::compactionEOS::checkRange
     // pass through large strains and recover: stop only here, with the
     // cause instead of a floating point exception.
     const scalar pi = p[celli];
-    if (std::isfinite(pi) && mag(strain(pi)) <= 50)
+    if (std::isfinite(pi) && mag(E) <= 50)
     {
         return;
     }
@@ -176,8 +177,9 @@ void Foam::compactionEOS::correct
         tensionModulus_ > 0 || incompressible_ ? -GREAT : 0.5*p_[1];
     forAll(p, celli)
     {
-        checkRange(p, celli);
-        rho[celli] = this->rho(p[celli]);
+        const scalar E = strain(p[celli]);
+        checkRange(p, celli, E);
+        rho[celli] = rho0_*Foam::exp(-E);
         psi[celli] = this->psi(max(p[celli], pKink));
     }
 

@@ -89,8 +89,13 @@ public:
         scalar strain(const scalar p) const;
 
         //- FatalError naming the cell, place and time if p[celli] is not
-        //  finite or beyond the EOS's range (diverged iterations)
-        void checkRange(const volScalarField& p, const label celli) const;
+        //  finite or its strain E beyond the EOS's range (diverged iterations)
+        void checkRange
+        (
+            const volScalarField& p,
+            const label celli,
+            const scalar E
+        ) const;
 
         //- dE/dp (1/Pa), <= 0
         scalar dStrainDp(const scalar p) const;

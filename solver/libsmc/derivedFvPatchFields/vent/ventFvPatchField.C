@@ -29,6 +29,9 @@ License
 
 #include "ventFvPatchField.H"
 
+// A face is shut once its cell is half paste (the vent's alpha is the air's)
+static const Foam::scalar ventAlphaClosedDefault = 0.5;
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 template<class Type>
@@ -41,7 +44,7 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(p, iF),
     alphaName_("alpha.smc"),
     fixedInSmc_(true),
-    alphaClosed_(0.5),
+    alphaClosed_(ventAlphaClosedDefault),
     fixedValue_(Zero)
 {
     this->refValue() = Zero;
@@ -80,7 +83,7 @@ Foam::ventFvPatchField<Type>::ventFvPatchField
     mixedFvPatchField<Type>(p, iF),
     alphaName_(dict.lookupOrDefault<word>("alpha", "alpha.smc")),
     fixedInSmc_(true),
-    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", 0.5)),
+    alphaClosed_(dict.lookupOrDefault<scalar>("alphaClosed", ventAlphaClosedDefault)),
     fixedValue_(Zero)
 {
     this->patchType() = dict.lookupOrDefault<word>("patchType", word::null);
@@ -216,7 +219,7 @@ void Foam::ventFvPatchField<Type>::write(Ostream& os) const
     fvPatchField<Type>::write(os);
     os.writeEntryIfDifferent<word>("alpha", "alpha.smc", alphaName_);
     os.writeEntry("fixedIn", word(fixedInSmc_ ? "smc" : "air"));
-    os.writeEntryIfDifferent<scalar>("alphaClosed", 0.5, alphaClosed_);
+    os.writeEntryIfDifferent<scalar>("alphaClosed", ventAlphaClosedDefault, alphaClosed_);
     os.writeKeyword("refValue")
         << word("uniform") << token::SPACE << fixedValue_
         << token::END_STATEMENT << nl;
