@@ -186,7 +186,8 @@ def cmd_post(a) -> None:
 
 def cmd_export(a) -> None:
     from foamsmc.foam.export import export
-    for path in export(a.dir, a.format, a.output, a.time, overwrite=a.overwrite):
+    for path in export(a.dir, a.format, a.output, a.time, overwrite=a.overwrite, onto=a.map,
+                       method=a.method, mesh_unit=a.mesh_unit):
         print(f"wrote {path}")
 
 
@@ -346,6 +347,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", type=Path,
                    help="file to write (default DIR/results/orientation_<time>.vtu|.inp)")
     p.add_argument("--time", help="write time folder, e.g. 0.5 (default: the latest)")
+    p.add_argument("--map", type=Path, metavar="MESH",
+                   help="a part mesh (.vtu or Abaqus .inp) to map the orientation onto: x "
+                        "along the tool from its closed end, z through the thickness")
+    p.add_argument("--method", choices=["nearest", "volume"], default="nearest",
+                   help="with --map: the cell at each element's centroid, or the volume "
+                        "average over the element (default nearest)")
+    p.add_argument("--mesh-unit", default="m",
+                   help="with --map: the length unit of the mesh's coordinates (default m)")
     p.add_argument("--overwrite", action="store_true", help="replace files exported before")
     p.set_defaults(func=cmd_export)
 

@@ -440,6 +440,34 @@ def test_export_writes_the_orientation_per_element(elongation_run, tmp_path):
     assert main(["export", str(d), "--time", "7"]) == 2             # no such write time
     assert main(["export", str(tmp_path)]) == 2                     # not a case folder
 
+    # mapped onto a part mesh in mm (Abaqus C3D8 from meshio), 4 mm thick against the run's
+    # final gap: every element carries the A of the run's cell its centroid falls in (found
+    # here by the cells' bounding boxes, x as it is, z relative to the thickness)
+    from test_mapping import box
+    P, hexes = box(13, 2, 5, (0, 200), (0, 450), (0, 4))
+    meshio.write(tmp_path / "part.inp", meshio.Mesh(P, [("hexahedron", hexes)]))
+    assert main(["export", str(d), "--map", str(tmp_path / "part.inp"), "--mesh-unit", "mm",
+                 "--format", "abaqus", "-o", str(tmp_path / "mapped.inp")]) == 0
+    mapped = read_deck(tmp_path / "mapped.inp")
+    assert len(mapped["*ELEMENT, TYPE=C3D8R, ELSET=ALL"]) == len(hexes)
+    assert "** units: mm" in (tmp_path / "mapped.inp").read_text()
+    rows = np.loadtxt(tmp_path / "mapped_orientation.csv", delimiter=",", skiprows=2)
+    c = P[hexes].mean(axis=1) * 1e-3
+    c[:, 2] *= vtu.points[:, 2].max() / 4e-3
+    corners = vtu.points[vtu.cells[0].data]
+    inside = ((corners.min(axis=1)[None] <= c[:, None]) & (c[:, None] <= corners.max(axis=1)[None]))
+    cell = inside[:, :, [0, 2]].all(axis=2).argmax(axis=1)
+    assert rows[:, 4] == pytest.approx(A[cell, 0, 0], abs=1e-6)        # A11
+    assert rows[:, 5] == pytest.approx(A[cell, 1, 1], abs=1e-6)        # A22
+    assert rows[:, 10] == pytest.approx(phi[cell], abs=1e-9)
+    # tetrahedra go to vtu, not to the hexahedral deck; nothing is written
+    meshio.write(tmp_path / "tets.vtu", meshio.Mesh(P, [("tetra", hexes[:, :4])]))
+    assert main(["export", str(d), "--map", str(tmp_path / "tets.vtu"), "--format", "abaqus",
+                 "-o", str(tmp_path / "tets.inp")]) == 2
+    assert not (tmp_path / "tets.inp").exists()
+    assert main(["export", str(d), "--map", str(tmp_path / "tets.vtu"), "--mesh-unit", "kg",
+                 "-o", str(tmp_path / "t.vtu")]) == 2
+
 
 def navier_slip_profile(zeta, beta):
     """Newtonian squeeze flow between plates with linear mold friction tau = lambda u_s

@@ -14,7 +14,8 @@ with less than half SMC), and per element of ``SMC``:
   user material or a mapping to homogenised stiffness.
 
 The material ``SMC`` is a placeholder the analyst replaces (isotropic, E = 1 Pa, marked in the
-deck). Units: metres (the smcFoam mesh at the exported time), everything else dimensionless.
+deck). Units: metres (the smcFoam mesh at the exported time) or the unit of the part mesh the
+orientation was mapped onto, everything else dimensionless.
 """
 
 from __future__ import annotations
@@ -50,15 +51,16 @@ def _element_distribution(name: str, kinds: str, default: str, labels: np.ndarra
 
 
 def write_deck(path: str | Path, points: np.ndarray, hexes: np.ndarray, A: np.ndarray,
-               fiber_fraction: np.ndarray, smc: np.ndarray, title: str) -> Path:
-    """Write the deck (see the module docstring). ``points`` (m, shape (p, 3)), ``hexes``
+               fiber_fraction: np.ndarray, smc: np.ndarray, title: str,
+               length_unit: str = "m") -> Path:
+    """Write the deck (see the module docstring). ``points`` (p, 3) in ``length_unit``, ``hexes``
     (n, 8) node indices from 0 in VTK order (Abaqus's C3D8 order), ``A`` (n, 3, 3),
     ``fiber_fraction`` and ``smc`` (the SMC fraction) per element."""
     path = Path(path)
     w, V = principal_axes(A)
     labels = np.arange(1, len(hexes) + 1)
     in_smc = smc >= 0.5
-    out = [f"*HEADING\n{title}\n** units: m (coordinates); orientation and fiber fraction "
+    out = [f"*HEADING\n{title}\n** units: {length_unit} (coordinates); orientation and fiber fraction "
            "dimensionless. Written by foamsmc export.\n",
            "*NODE\n", _lines(zip(range(1, len(points) + 1), *points.T),
                              "{:d}, {:.12g}, {:.12g}, {:.12g}\n"),
