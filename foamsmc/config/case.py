@@ -22,18 +22,25 @@ from foamsmc.config.yamlio import Document
 from foamsmc.errors import InputError
 
 
+#: Plausible ranges (SI) of the trial's quantities (docs/refuses.md): a tool or part up to 10 m,
+#: temperatures of a molding process from -100 to 400 degC, process times up to an hour.
+TOOL = 10.0
+TEMPERATURE = (173.15, 673.15)
+HOUR = 3600.0
+
+
 class Sensor(Strict):
     """A pressure sensor on the lower mold: x along the flow, y across (0: centre line)."""
 
-    x: Q("length", ge=0)
-    y: Q("length") = 0.0
+    x: Q("length", ge=0, plausible=(None, TOOL))
+    y: Q("length", plausible=(-TOOL, TOOL)) = 0.0
 
 
 class Geometry(Strict):
-    tool_length: Q("length", gt=0)
-    tool_width: Q("length", gt=0)
-    stack_length: Q("length", gt=0)
-    stack_height: Q("length", gt=0)
+    tool_length: Q("length", gt=0, plausible=(None, TOOL))
+    tool_width: Q("length", gt=0, plausible=(None, TOOL))
+    stack_length: Q("length", gt=0, plausible=(None, TOOL))
+    stack_height: Q("length", gt=0, plausible=(None, 0.2))
     sensors: dict[str, Sensor] = {}
 
     @pydantic.field_validator("sensors", mode="before")
@@ -59,6 +66,10 @@ class Geometry(Strict):
             if s.x > self.tool_length:
                 raise ValueError(f"sensor {name} at x = {s.x * 1e3:g} mm lies beyond the tool "
                                  f"(tool_length {self.tool_length * 1e3:g} mm)")
+            if abs(s.y) > self.tool_width / 2:
+                raise ValueError(f"sensor {name} at y = {s.y * 1e3:g} mm lies beside the tool "
+                                 f"(|y| at most tool_width/2 = {self.tool_width * 500:g} mm; "
+                                 "y = 0 is the centre line)")
         return self
 
     @property
@@ -68,23 +79,24 @@ class Geometry(Strict):
 
 
 class Process(Strict):
-    mold_temperature: Q("temperature", gt=0)
-    initial_temperature: Q("temperature", gt=0)
-    preheat_time: Q("time", ge=0) = 10.0
+    mold_temperature: Q("temperature", gt=0, plausible=TEMPERATURE)
+    initial_temperature: Q("temperature", gt=0, plausible=TEMPERATURE)
+    preheat_time: Q("time", ge=0, plausible=(None, HOUR)) = 10.0
 
 
 class ContinuousPI(Strict):
     """Time-step independent PI on the closing speed (see foamsmc.press)."""
 
     K_p: float = pydantic.Field(default=0.5, ge=0)
-    T_i: Q("time", gt=0) = 0.05
+    T_i: Q("time", gt=0, plausible=(None, HOUR)) = 0.05
 
 
 class Press(Strict):
-    profile: list[tuple[Q("length", ge=0), Q("velocity")]]
-    max_force: Q("force", gt=0)
+    profile: list[tuple[Q("length", ge=0, plausible=(None, 1.0)),
+                        Q("velocity", plausible=(-1.0, None))]]
+    max_force: Q("force", gt=0, plausible=(None, 1e9))
     controller: Literal["exact", "pi", "pi_paper"] = "exact"
-    control_period: Q("time", gt=0) = 0.01
+    control_period: Q("time", gt=0, plausible=(None, 10.0)) = 0.01
     P_p: float = 0.5
     P_i: float = 0.5
     pi: ContinuousPI = ContinuousPI()
@@ -154,20 +166,20 @@ class Foam(Strict):
     """
 
     dimension: Literal["2d", "3d"] = "2d"
-    strip_width: Q("length", gt=0) = 0.05
+    strip_width: Q("length", gt=0, plausible=(None, TOOL)) = 0.05
     cells_x: int = pydantic.Field(default=160, ge=2)
     cells_z: int = pydantic.Field(default=8, ge=2)
     cells_y: int = pydantic.Field(default=10, ge=1)        # 3d only; 2d has one cell
     max_courant: float = pydantic.Field(default=0.5, gt=0, le=1)
-    delta_t: Q("time", gt=0) = 1e-4                        # initial step
-    max_delta_t: Q("time", gt=0) = 1e-3
+    delta_t: Q("time", gt=0, plausible=(None, 1.0)) = 1e-4       # initial step
+    max_delta_t: Q("time", gt=0, plausible=(None, 1.0)) = 1e-3
     outer_correctors: int = pydantic.Field(default=60, ge=1)  # PIMPLE cap per time step
     force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # F change over 5 its
     # the SMC compacts by the card's EOS (false: incompressible, the exact solutions' SMC)
     compaction: bool = True
     # under-relaxation of p_rgh per outer iteration (U's is set per cell, see fvSolution)
     pressure_relaxation: float = pydantic.Field(default=0.3, gt=0, le=1)
-    end_after_switch: Optional[Q("time", gt=0)] = None    # default output.end_after_switch
+    end_after_switch: Optional[Q("time", gt=0, plausible=(None, HOUR))] = None    # default output.end_after_switch
     # how the press estimates dF/dhdot after the switch (pressController.H, docs/press.md)
     press_sensitivity: Literal["proportional", "secant"] = "proportional"
     write_interval: Q("time", gt=0) = 0.1
@@ -244,8 +256,8 @@ class Numerics(Strict):
 
 
 class Output(Strict):
-    end_after_switch: Q("time", gt=0) = 8.0
-    max_time: Q("time", gt=0) = 60.0
+    end_after_switch: Q("time", gt=0, plausible=(None, HOUR)) = 8.0
+    max_time: Q("time", gt=0, plausible=(None, 24 * HOUR)) = 60.0
     profile_times: list[Q("time")] = [-1.0, 0.0, 0.5, 1.0, 2.0, 8.0]
 
 

@@ -127,8 +127,8 @@ class Friction(Strict):
 class Thermal(Strict):
     """Transverse thermal properties (paper section 2.1)."""
 
-    specific_heat: Q("specific heat", gt=0)
-    conductivity: Q("conductivity", gt=0)
+    specific_heat: Q("specific heat", gt=0, plausible=(100.0, 1e5))
+    conductivity: Q("conductivity", gt=0, plausible=(None, 1e3))
     gap_conductance: Q("heat transfer coefficient", gt=0)
 
 
@@ -136,8 +136,8 @@ class Fibers(Strict):
     """Glass-fiber bundles and their orientation model (model.md §1.4)."""
 
     volume_fraction: float = pydantic.Field(gt=0, lt=1)
-    length: Q("length", gt=0)
-    bundle_area: Q("area", gt=0)
+    length: Q("length", gt=0, plausible=(None, 1.0))
+    bundle_area: Q("area", gt=0, plausible=(None, 1e-4))
     aspect_ratio: float | None = pydantic.Field(default=None, gt=1)
     youngs_modulus: Q("pressure", gt=0)
     shape_factor: float = pydantic.Field(default=1.0, ge=-1, le=1)
@@ -172,7 +172,7 @@ class Material(Strict):
 
     name: str
     source: str = ""
-    density: Q("density", gt=0)
+    density: Q("density", gt=0, plausible=(100.0, 2e4))
     viscosity: Viscosity
     compaction: Compaction
     friction: Friction
