@@ -17,7 +17,7 @@ STIFF = ["material.compaction.table=stiff",
          "material.compaction.tables.stiff.pressure=[0, 10000]"]
 # Constant viscosity: Newtonian (n = 1 gives eta = D1/2) and isothermal (alpha1 = 0).
 NEWTONIAN = ["material.viscosity.n=1", "material.viscosity.alpha1=0"]
-OPEN = ["geometry.tool_length=20 m", "press.max_force=1e12 N"]   # no filling, no switch
+OPEN = ["geometry.tool_length=10 m", "press.max_force=1 GN"]   # no filling, no switch
 
 
 def case(*overrides):
@@ -235,3 +235,23 @@ def test_model_fields_match_the_material_functions():
     sig = stress(f.p, f.eta, f.eta2, A, A4, D)
     assert f.sigma_xx == pytest.approx(sig[:, 0, 0], rel=1e-9)
     assert f.mold_pressure == pytest.approx(-sig[:, 2, 2], rel=1e-9)
+
+
+def test_progress_moves_before_the_switch_and_reports_off_a_terminal(capsys):
+    """Off a terminal the 1D model prints status lines of simulated time: during velocity
+    control too, against an end estimated from the force's rise (within 1 % of the true end
+    over the last 0.2 s before the switch, within a factor 2.2 before), then against
+    t_switch + end_after_switch."""
+    import re
+    r = run(case("output.end_after_switch=1 s"), progress=True)
+    lines = [l for l in capsys.readouterr().out.splitlines() if l.startswith("1D model t =")]
+    got = [(float(a), float(b), rest) for a, b, rest in
+           (re.match(r"1D model t = (\S+) s of (\S+) s  (.*)", l).groups() for l in lines)]
+    end = r.t_switch + 1.0
+    before = [g for g in got if g[2].startswith("velocity control")]
+    after = [g for g in got if g[2].startswith("force control")]
+    assert len(before) >= 2 and after
+    assert all(end / 2.2 <= total <= 2.2 * end for _, total, _ in before)
+    assert all(total == pytest.approx(end, rel=0.01) for t, total, _ in before
+               if t > r.t_switch - 0.2)
+    assert all(total == pytest.approx(end, rel=1e-3) for _, total, _ in after)

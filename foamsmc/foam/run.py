@@ -93,26 +93,19 @@ def parse_line(line: str) -> dict | None:
 
 
 class Progress:
-    """Simulated time against endTime from the solver's log lines: a tqdm bar on a
-    terminal, a status line every 10 % of endTime or every ``every`` seconds of wall time,
-    whichever comes first, otherwise (``enabled=False``: silent).
-    At the switch to force control the end becomes t_switch + endAfterSwitch."""
+    """smcFoam's simulated time against its end, from the solver's log lines
+    (foamsmc.progress shows it; ``enabled=False``: silent). Until the switch the end is
+    ``expected`` (an estimate) or endTime; at the switch it becomes t_switch + endAfterSwitch."""
 
     def __init__(self, start: float, end: float, end_after_switch: float, enabled: bool,
                  every: float = 30.0, expected: float | None = None):
+        from foamsmc.progress import SimulatedTime
+
         self.t, self.end_time, self.after = start, end, end_after_switch
         self.end = min(expected, end) if expected else end     # the total shown until the switch
-        self.every, self._last = every, time.monotonic()
         self.press: dict = {}
         self.t_switch: float | None = None
-        self.enabled, self.bar, self._next = enabled, None, start
-        if enabled:
-            from tqdm import tqdm
-            self.bar = tqdm(total=end, initial=start, unit="s", desc="smcFoam", disable=None,
-                            bar_format="{desc} {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s "
-                                       "simulated [{elapsed}<{remaining}]{postfix}")
-            if self.bar.disable:
-                self.bar = None
+        self.display = SimulatedTime("smcFoam", self.end, start, enabled, every)
 
     def switched_before(self, press_dat: Path) -> None:
         """Take the switch time of an earlier part of the run from its press.dat, if any."""
@@ -127,8 +120,7 @@ class Progress:
     def _switched(self, ts: float) -> None:
         self.t_switch = ts
         self.end = min(self.end_time, ts + self.after)
-        if self.bar is not None:
-            self.bar.total = self.end
+        self.display.set_total(self.end)
 
     def feed(self, line: str) -> None:
         info = parse_line(line)
@@ -145,16 +137,8 @@ class Progress:
         self.t = t
         if self.t_switch is None and t >= self.end < self.end_time:   # later than expected
             self.end = min(self.end_time, t + self.after)
-            if self.bar is not None:
-                self.bar.total = self.end
-        if self.bar is not None:
-            if self.press:
-                self.bar.set_postfix_str(self._status(), refresh=False)
-            self.bar.update(min(t, self.end) - self.bar.n)
-        elif self.enabled and (t >= self._next or time.monotonic() - self._last >= self.every):
-            print(f"smcFoam t = {t:.4g} s of {self.end:.4g} s  {self._status()}", flush=True)
-            self._next = t + 0.1 * self.end
-            self._last = time.monotonic()
+            self.display.set_total(self.end)
+        self.display.advance(t, self._status())
 
     def _status(self) -> str:
         p = self.press
@@ -168,14 +152,10 @@ class Progress:
         return ", ".join(parts)
 
     def write(self, text: str) -> None:
-        if self.bar is not None:
-            self.bar.write(text)
-        elif self.enabled:
-            print(text, flush=True)
+        self.display.write(text)
 
     def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
+        self.display.close()
 
 
 def time_folders(folder: Path) -> list[Path]:

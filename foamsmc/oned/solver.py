@@ -11,6 +11,7 @@ import numpy as np
 from foamsmc.oned.model import Model, State
 from foamsmc.oned.temperature import ChargeTemperature
 from foamsmc.press import Controller
+from foamsmc.progress import SimulatedTime
 
 
 @dataclasses.dataclass
@@ -79,7 +80,9 @@ class OneDSolver:
         self.t_switch = self.t_fill = None
         self.steps = self.rejected = self.newton = 0
         self.dt = min(self.num.dt_max, 1e-3)
-        self.bar = _progress(self.progress, out.end_after_switch)
+        # simulated time against an estimated end: the switch extrapolated from the force's
+        # rise until it happens, then t_switch + end_after_switch
+        self.bar = (SimulatedTime("1D model", out.end_after_switch) if self.progress else None)
         try:
             s = self._velocity_phase(s)
             if self.t_switch is not None:
@@ -117,7 +120,8 @@ class OneDSolver:
                 press.switch(new.h, new.hdot)
                 self.t_switch = new.t
                 if self.bar:
-                    self.bar.set_description("force control")
+                    self.bar.set_total(new.t + self.case.output.end_after_switch)
+                    self.bar.advance(new.t, "force control")
                 return new
             over = None
             change = self._change(s, new)
@@ -127,10 +131,20 @@ class OneDSolver:
             self._accept(s, new, f, F, its, dt)
             s, cut = new, None
             self.dt = self._grow(dt, change)
-            if self.bar and self.steps % 20 == 0:
-                self.bar.set_description(f"velocity control, gap {s.h * 1e3:.2f} mm, "
-                                         f"F {F / 1e3:.0f} kN")
+            if self.bar:
+                self._velocity_progress(s, F, dt)
         return s
+
+    def _velocity_progress(self, s: State, F: float, dt: float) -> None:
+        """Move the bar before the switch; its total from the switch extrapolated linearly from
+        the force's rise over the last step (revised when it moves by more than 2 %)."""
+        F_prev = self.records[-2].F if len(self.records) > 1 else 0.0
+        if F > F_prev:
+            t_switch = s.t + (self.press.max_force - F) * dt / (F - F_prev)
+            total = min(t_switch, self.case.output.max_time) + self.case.output.end_after_switch
+            if abs(total - self.bar.total) > 0.02 * self.bar.total:
+                self.bar.set_total(total)
+        self.bar.advance(s.t, f"velocity control, gap {s.h * 1e3:.2f} mm, F {F / 1e3:.0f} kN")
 
     def _force_phase(self, s: State) -> State:
         """Force control: one control period T_c at a time until end_after_switch."""
@@ -172,7 +186,7 @@ class OneDSolver:
             quiet = s.filled and change < 0.1
             period = min(2 * period, num.dt_max) if quiet else T_c
             if self.bar:
-                self.bar.update(min(s.t - self.t_switch, self.case.output.end_after_switch) - self.bar.n)
+                self.bar.advance(s.t, f"force control, gap {s.h * 1e3:.3f} mm")
         return s
 
     def _control_period(self, s: State, T: float, n: int, hold: float | None = None):
@@ -313,14 +327,6 @@ class OneDSolver:
         return Record(s.t, s.h, s.hdot, F, s.X, self.press.mode, self.temperature.average, A_avg,
                       fc, fm, ff, friction_part, xc, dx, s.rho.copy(), 0.5 * (s.v[1:] + s.v[:-1]),
                       mold.copy(), s.A[:, 0].copy())
-
-
-def _progress(enabled: bool, total: float):
-    if not enabled:
-        return None
-    from tqdm import tqdm
-    return tqdm(total=total, unit="s", desc="velocity control", disable=None, bar_format=
-                "{desc} {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s after the switch [{elapsed}<{remaining}]")
 
 
 def run(case, progress: bool = True) -> Result:
