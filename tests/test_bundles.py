@@ -181,3 +181,58 @@ def test_slender_body_drag_coefficients(tmp_path):
         assert (entry["dragParallel"], entry["dragNormal"]) == pytest.approx(expect, rel=1e-6)
         assert entry["bundleRadius"] == pytest.approx(case.material.fibers.radius, rel=1e-6)
     assert drag.aspect_ratio(case) == pytest.approx(2.5e-3 / (2 * case.material.fibers.radius))
+
+
+def segment_distance(P0, P1, Q0, Q1, levels=4, n=41):
+    """The 3D distance of segments P0-P1 and Q0-Q1 (arrays (m, 3)) found independently of the
+    laying's closest points: the point-to-segment distance from points along P, minimised on a
+    grid of the parameter refined ``levels`` times around its minimum."""
+    def to_segment(X):                                    # X (m, k, 3) to Q0-Q1
+        d = (Q1 - Q0)[:, None]
+        u = np.clip(((X - Q0[:, None]) * d).sum(-1) / (d * d).sum(-1), 0, 1)
+        return np.linalg.norm(X - Q0[:, None] - u[..., None] * d, axis=-1)
+    lo, hi = np.zeros(len(P0)), np.ones(len(P0))
+    for _ in range(levels):
+        s = lo[:, None] + (hi - lo)[:, None] * np.linspace(0, 1, n)[None]
+        d = to_segment(P0[:, None] + s[..., None] * (P1 - P0)[:, None])
+        k = d.argmin(axis=1)
+        step = (hi - lo) / (n - 1)
+        lo, hi = np.clip(s[np.arange(len(k)), k] - 2 * step, 0, 1), np.clip(s[np.arange(len(k)), k] + 2 * step, 0, 1)
+    return d.min(axis=1)
+
+
+def test_a_laid_stack_has_no_interpenetration():
+    """foamsmc.bundles.laying on a 20 x 10 mm patch of the card's stack with a 0.05 mm tape
+    thickness: no two segments of different bundles closer than the thickness by more than 1 %
+    of it (every pair checked by an independent distance), the plan view, sheets and fiber
+    volume kept, the heights within the stack, the fibers still planar. The drawn stack had
+    thousands of such pairs."""
+    from scipy.spatial import cKDTree
+
+    from foamsmc.bundles.laying import lay
+
+    t, H = 0.05e-3, STACK[2]
+    drawn = generate(0.02, 0.01, H, **CARD, sheets=4, tagged=[2], seed=5)
+    laid, report = lay(drawn, H, t)
+
+    def closest(b):
+        seg, which = b.segment_nodes(), b.segment_bundle()
+        P0, P1 = b.nodes[seg[:, 0]], b.nodes[seg[:, 1]]
+        pairs = cKDTree(0.5 * (P0 + P1)).query_pairs(2.5e-3 + t, output_type="ndarray")
+        pairs = pairs[which[pairs[:, 0]] != which[pairs[:, 1]]]
+        i, j = pairs.T
+        return segment_distance(P0[i], P1[i], P0[j], P1[j])
+
+    before, after = closest(drawn), closest(laid)
+    print(f"\nlaid: {report}; drawn: {np.sum(before < 0.99 * t)} pairs closer than 0.99 t, "
+          f"laid: {np.sum(after < 0.99 * t)}, the closest {after.min() / t:.4f} t")
+    assert np.sum(before < 0.99 * t) > 1000
+    assert after.min() >= 0.99 * t
+    assert report.overlapping == 0 or report.deepest <= 0.01
+    assert np.array_equal(laid.nodes[:, :2], drawn.nodes[:, :2])
+    assert np.array_equal(laid.sheet, drawn.sheet) and np.array_equal(laid.tagged, drawn.tagged)
+    z = laid.nodes[:, 2]
+    assert z.min() >= t / 2 - 1e-15 and z.max() <= H - t / 2 + 1e-15
+    assert laid.fiber_volume() / drawn.fiber_volume() - 1 < 1e-3
+    A = laid.orientation_tensor()
+    assert A[2, 2] < 2e-3 and abs(A[0, 0] - drawn.orientation_tensor()[0, 0]) < 2e-3
