@@ -285,15 +285,35 @@ def test_a_parallel_run_resumes_on_any_rank_count_and_decomposition(tmp_path):
         assert b["t"][-1] == pytest.approx(0.04) and errF < 0.005 and errp < 0.005, name
 
 
+ELONGATION = (*FRICTIONLESS, *ONED_ALIKE, "geometry.stack_length=100 mm",
+              "press.profile=[[10 mm, -20 mm/s], [0 mm, -20 mm/s]]", "output.max_time=100 ms",
+              "numerics.foam.write_interval=50 ms")
+
+
 @pytest.fixture(scope="module")
 def elongation_run(tmp_path_factory):
     """The frictionless squeeze to a = 1.8 at 20 mm/s (6.1; export)."""
-    case = tiny(*FRICTIONLESS, *ONED_ALIKE, "geometry.stack_length=100 mm",
-                "press.profile=[[10 mm, -20 mm/s], [0 mm, -20 mm/s]]", "output.max_time=100 ms",
-                "numerics.foam.write_interval=50 ms")
-    d = build_case(case, tmp_path_factory.mktemp("smcfoam") / "elongation")
+    d = build_case(tiny(*ELONGATION), tmp_path_factory.mktemp("smcfoam") / "elongation")
     run_case(d, progress=False)
     return d
+
+
+def test_binary_fields_are_read_like_ascii(elongation_run, tmp_path):
+    """numerics.foam.write_format binary: the same run writes binary time folders (and
+    setFields' 0/), which foamsmc reads (foamlib) to the ASCII run's values within their 10
+    written digits; export and post work on it."""
+    from foamsmc.foam.fields import read_cells
+
+    d = build_case(tiny(*ELONGATION, "numerics.foam.write_format=binary"), tmp_path / "binary")
+    run_case(d, progress=False)
+    assert b"format      binary" in (d / "0.1" / "A").read_bytes()[:1000]
+    a, b = (read_cells(x, ("A", "alpha.smc", "U"), "0.1") for x in (elongation_run, d))
+    for name in ("A", "alpha.smc", "U"):
+        scale = np.abs(a.fields[name]).max()
+        assert np.abs(b.fields[name] - a.fields[name]).max() <= 1e-9 * scale, name
+    assert np.allclose(b.points, a.points, rtol=1e-9, atol=1e-12)
+    assert main(["export", str(d), "-o", str(tmp_path / "b.vtu")]) == 0
+    assert main(["post", str(d), "--no-oned"]) == 0
 
 
 def test_planar_elongation_orientation(elongation_run):

@@ -183,6 +183,9 @@ class Foam(Strict):
     # how the press estimates dF/dhdot after the switch (pressController.H, docs/press.md)
     press_sensitivity: Literal["proportional", "secant"] = "proportional"
     write_interval: Q("time", gt=0) = 0.1
+    # the fields' format in the time folders: binary is smaller and faster to write and read
+    # (foamsmc reads both; docs/foam.md), ascii readable in an editor
+    write_format: Literal["ascii", "binary"] = "ascii"
     processors: int = pydantic.Field(default=1, ge=1)
     vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)
     # the run ends when less of the vent is open (the tool is full); 0: never, the hold after

@@ -1,11 +1,10 @@
 """The cell fields of an smcFoam run at its write times on the moved mesh, SI units: one
 place for export, post and the gap profiles. The mesh comes from VTK's OpenFOAM reader
-(pyvista), the values from the ASCII field files themselves (VTK reads setFields' integer
-lists in 0/ as zeros)."""
+(pyvista), the values from the field files themselves, ASCII or binary, through foamlib (VTK
+reads setFields' integer lists in 0/ as zeros)."""
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,29 +32,23 @@ class Cells:
 
 
 def read_internal_field(path: str | Path, cells: int | None = None) -> np.ndarray:
-    """internalField of an ASCII OpenFOAM field file: (N,) scalars, (N, 3) vectors or (N, 6)
-    symmTensors (xx xy xz yy yz zz); a uniform value as a 0-d, (3,) or (6,) array, or
-    repeated for each of ``cells`` cells if given."""
+    """internalField of an OpenFOAM field file, ASCII or binary (foamlib): (N,) scalars, (N, 3)
+    vectors or (N, 6) symmTensors (xx xy xz yy yz zz); a uniform value as a 0-d, (3,) or (6,)
+    array, or repeated for each of ``cells`` cells if given."""
+    from foamlib import FoamFieldFile
+
     path = Path(path)
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
-    if m:
-        v = np.array(m.group(1).strip("() \n").split(), dtype=float).squeeze()
-        return v if cells is None else np.tile(v, (cells,) + (1,) * v.ndim)
-    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(", text)
-    if not m:
-        raise InputError("no ASCII internalField", file=str(path))
-    n, depth, start = int(m.group(2)), 1, m.end()
-    for par in re.finditer(r"[()]", text[start:]):
-        depth += 1 if par.group() == "(" else -1
-        if depth == 0:
-            break
-    body = text[start:start + par.start()]
-    vals = np.array(re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", body), dtype=float)
-    width = {"scalar": 1, "vector": 3, "symmTensor": 6}.get(m.group(1))
-    if width is None or vals.size != n * width:
-        raise InputError(f"expected {n} {m.group(1)} values, read {vals.size}", file=str(path))
-    return vals if width == 1 else vals.reshape(n, width)
+    try:
+        v = np.asarray(FoamFieldFile(path).internal_field, dtype=float)
+    except FileNotFoundError:
+        raise InputError("no such field file", file=str(path)) from None
+    except Exception as exc:          # foamlib's parser raises its own types on bad files
+        raise InputError(f"cannot read the internalField ({exc})", file=str(path)) from None
+    # foamlib gives a uniform value as a float or a (3,) / (6,) array, a list as (N, ...)
+    uniform = v.ndim == 0 or (v.ndim == 1 and v.size in (3, 6) and v.size != cells)
+    if uniform and cells is not None:
+        return np.tile(v, (cells,) + (1,) * v.ndim)
+    return v
 
 
 def write_times(case_dir: str | Path, names=("A", "alpha.smc")) -> list[str]:
