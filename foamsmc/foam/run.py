@@ -159,16 +159,13 @@ class Progress:
 
 
 def time_folders(folder: Path) -> list[Path]:
-    """The time folders in ``folder`` (names that are numbers), sorted by time."""
-    found = []
-    if folder.is_dir():
-        for p in folder.iterdir():
-            try:
-                if p.is_dir():
-                    found.append((float(p.name), p))
-            except ValueError:
-                pass
-    return [p for _, p in sorted(found)]
+    """The time folders of a case or of one of its processor folders, sorted by time
+    (foamlib's listing, the same layer that reads the fields)."""
+    from foamlib import FoamCase
+
+    if not Path(folder).is_dir():
+        return []
+    return [Path(t.path) for t in FoamCase(folder)]
 
 
 def times(case_dir: Path) -> list[float]:
