@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foamsmc.bundles.results import read_dat
+from foamsmc.foam.bundle_results import read_dat
 from foamsmc.config.case import load_case
 from foamsmc.foam import build_case, run_case
 from foamsmc.foam.post import read_press_dat
@@ -116,7 +116,7 @@ def test_two_way_press_pays_the_bundles_work(runs):
 def test_post_writes_the_bundle_results(runs):
     """foamsmc post on the two-way run: the bundles' orientation over time and on the cells
     (length-weighted), their volume on the cells equal to theirs, their top view and VTU."""
-    from foamsmc.bundles.results import read_csv
+    from foamsmc.foam.bundle_results import read_csv
     from foamsmc.foam.post import post_case
     from foamsmc.tables import read_csv as read_table
 
@@ -151,7 +151,7 @@ def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
     on the cells."""
     import subprocess
 
-    from foamsmc.bundles.results import read_csv
+    from foamsmc.foam.bundle_results import read_csv
     from foamsmc.cli import main
     from foamsmc.foam.build import Mesh
     from foamsmc.tables import read_csv as read_table
@@ -190,7 +190,7 @@ def test_case_with_bundles_through_build_case_allrun_and_post(tmp_path):
 def test_two_ranks_move_the_coupled_bundles_as_one(runs, tmp_path):
     """The two-way run decomposed on 2 ranks: the same press force and the same bundles as
     the serial run (segment positions within 1 % of a segment length)."""
-    from foamsmc.bundles.results import read_csv
+    from foamsmc.foam.bundle_results import read_csv
 
     case, serial, _, ds = runs["two_way"]
     d = tmp_path / "two_ranks"

@@ -22,9 +22,9 @@ import numpy as np
 
 from foamsmc.config.case import Case, write_case
 from foamsmc.errors import InputError
+from foamsmc.foam.environment import ROOT, foam_command
 from foamsmc.oned.temperature import ChargeTemperature
 
-ROOT = Path(__file__).resolve().parents[2]
 TEMPLATES = ROOT / "templates"
 
 #: The files of a case, rendered from templates/ of the same path.
@@ -506,7 +506,6 @@ def check_cell_centres(case_dir: str | Path) -> float:
     (m).  Raises RuntimeError if any differs by more than 1e-9 of the domain extent."""
     from foamsmc.config.case import load_case
     from foamsmc.foam.fields import read_internal_field
-    from foamsmc.foam.run import foam_command
     d = Path(case_dir)
     case = load_case(d / "case.yaml")
     mesh = Mesh.from_case(case)

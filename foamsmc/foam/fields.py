@@ -51,10 +51,24 @@ def read_internal_field(path: str | Path, cells: int | None = None) -> np.ndarra
     return v
 
 
+def time_folders(folder: Path) -> list[Path]:
+    """The time folders of a case or of one of its processor folders, sorted by time
+    (foamlib's listing, the same layer that reads the fields)."""
+    from foamlib import FoamCase
+
+    if not Path(folder).is_dir():
+        return []
+    return [Path(t.path) for t in FoamCase(folder)]
+
+
+def times(case_dir: Path) -> list[float]:
+    """Time folders of the case (and of processor0), sorted."""
+    return sorted({float(p.name) for d in (case_dir, case_dir / "processor0")
+                   for p in time_folders(d)})
+
+
 def write_times(case_dir: str | Path, names=("A", "alpha.smc")) -> list[str]:
     """The time folders of a meshed case that hold all the fields ``names``, by time."""
-    from foamsmc.foam.run import time_folders
-
     case_dir = Path(case_dir)
     if not (case_dir / "constant" / "polyMesh" / "owner").is_file():
         return []

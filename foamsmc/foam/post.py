@@ -6,7 +6,7 @@ DIR/results/timeseries.csv with the 1D model's column names and units where they
 and smcOut (g: the SMC in the domain and through the vent, for the whole tool width), the
 paper-style figure (results.png), the 1D model of the same case (results/oned/) and both
 in one figure (results_vs_oned.png), and summary.txt with the SMC lost through the vent.
-A run with bundles adds their results (foamsmc.bundles.results).
+A run with bundles adds their results (foamsmc.foam.bundle_results).
 """
 
 from __future__ import annotations
@@ -19,10 +19,9 @@ import numpy as np
 
 from foamsmc import history, units
 from foamsmc.errors import InputError
-from foamsmc.tables import finite_number, read_text
+from foamsmc.foam.pressdat import (REQUIRED, last_line_of_each_time,  # noqa: F401
+                                   read_press_dat, switch_time)
 
-#: Columns press.dat must have (besides p_<sensor>).
-REQUIRED = ("t", "h", "hdot", "F", "mode", "smcMass", "smcOut")
 
 #: Largest acceptable SMC mass through the vent, relative to the initial mass.
 MAX_VENT_LOSS = 1e-3
@@ -34,78 +33,6 @@ COLUMNS = ("h", "hdot", "F", "X", "T_avg", "Axx", "Ayy", "Axy")
 
 class VentLossWarning(UserWarning):
     """More SMC than :data:`MAX_VENT_LOSS` of the initial mass left through the vent."""
-
-
-def read_press_dat(path: str | Path) -> dict[str, np.ndarray]:
-    """The columns of press.dat (SI; ``mode`` as strings), sorted by time.
-
-    The header is the first ``# t h hdot ...`` line; later comment lines are skipped.
-    A time written twice (a resumed run appending) keeps its last line.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise InputError("no such file: has smcFoam run? (foamsmc run DIR)", file=str(path))
-    header, rows = None, []
-    text = read_text(path, "the file is corrupted (binary data)")
-    lines = text.splitlines()
-    if lines and not text.endswith("\n"):
-        # the line being written when the run was killed: all before it is kept
-        warnings.warn(f"{path}:{len(lines)}: incomplete last line skipped (the run stopped "
-                      "while writing it)", stacklevel=2)
-        lines.pop()
-    for n, line in enumerate(lines, 1):
-        s = line.strip()
-        if not s:
-            continue
-        if s.startswith("#"):
-            header = header or s.lstrip("#").split()
-            continue
-        if header is None:
-            raise InputError("expected the header line '# t h hdot F mode ...' first",
-                             file=str(path), line=n)
-        vals = s.split()
-        if len(vals) != len(header):
-            raise InputError(f"{len(vals)} values for {len(header)} columns", file=str(path),
-                             line=n)
-        rows.append((n, vals))
-    if header is None or not rows:
-        raise InputError("no header or no data lines", file=str(path))
-    missing = [c for c in REQUIRED if c not in header]
-    if missing:
-        raise InputError(f"missing columns {', '.join(missing)} (header: {' '.join(header)})",
-                         file=str(path))
-    cols: dict[str, np.ndarray] = {}
-    for j, name in enumerate(header):
-        raw = [vals[j] for _, vals in rows]
-        if name == "mode":
-            cols[name] = np.array(raw)
-            continue
-        bad = next((n for n, vals in rows if finite_number(vals[j]) is None), None)
-        if bad is not None:
-            raise InputError(f"column '{name}': not a finite number (the run diverged, or "
-                             "the file is corrupted)", file=str(path), line=bad)
-        cols[name] = np.array(raw, dtype=float)
-    last = last_line_of_each_time(cols["t"])
-    return {k: v[last] for k, v in cols.items()}
-
-
-def last_line_of_each_time(t: np.ndarray) -> np.ndarray:
-    """Indices of the lines that make one history in increasing time: a resumed run appends
-    the steps after its restart time again, and where the time goes back every earlier line
-    from that time on is superseded (also a time written again with more digits)."""
-    kept: list[int] = []
-    for i, ti in enumerate(t):
-        tol = 1e-9 * max(abs(ti), 1e-12)
-        while kept and t[kept[-1]] >= ti - tol:
-            kept.pop()
-        kept.append(i)
-    return np.array(kept, dtype=int)
-
-
-def switch_time(data: dict[str, np.ndarray]) -> float | None:
-    """Time (s) of the first line in force control, None if the press never switched."""
-    force = np.flatnonzero(data["mode"] == "force")
-    return float(data["t"][force[0]]) if force.size else None
 
 
 def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -286,7 +213,7 @@ def _write_results(d: Path, case, data, notes: list[str], out: Path, oned: bool)
               out / "results_vs_oned.png")
     text = summary(data, case, d)
     if (d / "constant" / "bundleProperties").is_file():      # a run with bundles (issue 6)
-        from foamsmc.bundles import results as bundle_results
+        from foamsmc.foam import bundle_results
         text += "\n" + "\n".join(bundle_results.post(d, case, data, out))
     text += "".join(f"\n  WARNING: {w}" for w in notes)
     (out / "summary.txt").write_text(text + "\n")

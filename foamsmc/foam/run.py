@@ -23,18 +23,13 @@ from pathlib import Path
 
 from foamsmc.errors import InputError
 from foamsmc.foam import dictionary
-from foamsmc.foam.build import ROOT, decompose_par_dict
-
-#: Lines of a failing step's log shown in the error.
-TAIL = 30
+from foamsmc.foam.build import decompose_par_dict
+from foamsmc.foam.environment import ROOT, TAIL, FoamRunError, foam_command, tail  # noqa: F401
+from foamsmc.foam.fields import time_folders, times  # noqa: F401
 
 _TIME = re.compile(r"^Time = ([-+]?\d*\.?\d+(?:[eE][-+]?\d+)?)\s*$")
 _PRESS = re.compile(r"^Press:\s*(t\s*=.*?)\s*$")      # the per-step line, not the events
 _FAILED = re.compile(r"^FAILED: (.*?)(?: \(log: (\S+)\))?\s*$")
-
-
-class FoamRunError(RuntimeError):
-    """An OpenFOAM step of a case failed; the message ends with the end of its log."""
 
 
 @dataclasses.dataclass
@@ -46,27 +41,6 @@ class RunResult:
     time: float
     t_switch: float | None
     wall_time: float
-
-
-def tail(path: Path, n: int = TAIL) -> str:
-    """The last ``n`` lines of a text file ('' if it does not exist)."""
-    try:
-        return "".join(path.read_text(errors="replace").splitlines(keepends=True)[-n:])
-    except FileNotFoundError:
-        return ""
-
-
-def foam_command(argv: list[str], cwd: str | Path, log: str) -> None:
-    """Run one OpenFOAM utility in the project's environment (etc/openfoam.sh,
-    setup_openfoam) in ``cwd``, its output in ``cwd/log``; FoamRunError on failure."""
-    cwd = Path(cwd)
-    script = f'source "{ROOT}/etc/openfoam.sh" && setup_openfoam >/dev/null && exec "$@"'
-    with (cwd / log).open("w") as fh:
-        rc = subprocess.run(["bash", "-c", script, "bash", *argv], cwd=cwd, stdout=fh,
-                            stderr=subprocess.STDOUT).returncode
-    if rc:
-        raise FoamRunError(f"{' '.join(argv)} failed in {cwd} (exit code {rc}); last {TAIL} "
-                           f"lines of {cwd / log}:\n{tail(cwd / log)}")
 
 
 def parse_line(line: str) -> dict | None:
@@ -109,7 +83,7 @@ class Progress:
 
     def switched_before(self, press_dat: Path) -> None:
         """Take the switch time of an earlier part of the run from its press.dat, if any."""
-        from foamsmc.foam.post import read_press_dat, switch_time
+        from foamsmc.foam.pressdat import read_press_dat, switch_time
         try:
             ts = switch_time(read_press_dat(press_dat))
         except InputError:
@@ -156,22 +130,6 @@ class Progress:
 
     def close(self) -> None:
         self.display.close()
-
-
-def time_folders(folder: Path) -> list[Path]:
-    """The time folders of a case or of one of its processor folders, sorted by time
-    (foamlib's listing, the same layer that reads the fields)."""
-    from foamlib import FoamCase
-
-    if not Path(folder).is_dir():
-        return []
-    return [Path(t.path) for t in FoamCase(folder)]
-
-
-def times(case_dir: Path) -> list[float]:
-    """Time folders of the case (and of processor0), sorted."""
-    return sorted({float(p.name) for d in (case_dir, case_dir / "processor0")
-                   for p in time_folders(d)})
 
 
 @dataclasses.dataclass

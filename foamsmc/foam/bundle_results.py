@@ -17,7 +17,7 @@ import re
 import numpy as np
 
 from foamsmc.bundles.generation import Bundles, write_vtu
-from foamsmc.foam.post import last_line_of_each_time
+from foamsmc.foam.pressdat import last_line_of_each_time
 
 #: What smcFoam writes per step (postProcessing/bundles.dat), in order.
 DAT_COLUMNS = ("t", "lengthError", "dragX", "dragY", "dragZ", "power", "reactionX",
@@ -39,7 +39,7 @@ def read_csv(path: str | Path, area: float) -> Bundles:
 def written(case_dir: str | Path) -> list[tuple[float, Path]]:
     """(time, bundles.csv) of the initial bundles (constant/) and of every write time of a
     run that has them, by time."""
-    from foamsmc.foam.run import time_folders
+    from foamsmc.foam.fields import time_folders
     d = Path(case_dir)
     out = [(float(f.name), f / "bundles.csv") for f in time_folders(d)
            if (f / "bundles.csv").is_file()]
