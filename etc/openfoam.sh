@@ -20,6 +20,7 @@
 #   2. Debian's source package of exactly the installed version, fetched through
 #      a private deb-src list under build/ (the system's apt sources, lists and
 #      caches are not touched), unpacked with dpkg-source -x (Debian patches applied).
+#      The mirror is the system's own (its apt sources) or FOAMSMC_DEBSRC_URI.
 #   3. wmake's own tools (lemon, wmkdepend) built into the source tree.
 #   4. lnInclude folders for the src/ libraries whose headers a solver derived
 #      from interFoam / compressibleInterFoam (plus lagrangian clouds) includes.
@@ -200,7 +201,12 @@ _foamsmc_of_source() {
         mirror="$(_foamsmc_of_mirror "$codename")"
         mirror="${mirror%%$'\n'*}"
         uri="${FOAMSMC_DEBSRC_URI:-${mirror%%$'\t'*}}"
-        uri="${uri:-http://deb.debian.org/debian}"
+        if [ -z "$uri" ]; then
+            echo "error: no Debian mirror for '$codename' in /etc/apt/sources.list or" \
+                 "/etc/apt/sources.list.d/ to fetch the openfoam source package from;" \
+                 "set FOAMSMC_DEBSRC_URI to a Debian mirror's URI" >&2
+            return 1
+        fi
         signed="${mirror#*$'\t'}"
         [ -n "$signed" ] && [ "$signed" != "$mirror" ] || signed=/usr/share/keyrings/debian-archive-keyring.gpg
         mkdir -p "$apt/sources.list.d" "$apt/lists/partial" "$apt/cache/archives/partial" "$dl"
