@@ -10,13 +10,26 @@ from foamsmc import __version__, units
 from foamsmc.errors import InputError
 from foamsmc.outputs import Outputs
 
-SET_HELP = ("override a value of the card/case, validated like the file: dotted.key=value, "
-            "e.g. --set friction.lambda='0 MPa s/m' (repeatable)")
+#: --set examples that are valid for a material card and for a case
+SET_EXAMPLE = {"card": "friction.lambda='0 MPa s/m'", "case": "press.max_force='3000 kN'"}
 
 
-def _add_set(p: argparse.ArgumentParser) -> None:
+def _add_set(p: argparse.ArgumentParser, of: str = "case") -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help=SET_HELP)
+                   help=f"override a value of the {of}, validated like the file: dotted.key="
+                        f"value, e.g. --set {SET_EXAMPLE[of]} (repeatable"
+                        + ("; the card's keys under material." if of == "case" else "") + ")")
+
+
+def _add_output(p: argparse.ArgumentParser, default: Path | None = None,
+                what: str = "output folder") -> None:
+    p.add_argument("-o", "--output", type=Path, default=default,
+                   help=what + (f" (default {default})" if default is not None else ""))
+    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+
+
+def _add_quiet(p: argparse.ArgumentParser, what: str = "nothing but errors and warnings") -> None:
+    p.add_argument("-q", "--quiet", action="store_true", help=f"print {what}")
 
 
 def _quantity(dimension: str, positive: bool = False):
@@ -218,26 +231,26 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Fit D1, n, T*, alpha1, alpha2 (gamma_dot_0 fixed) to a CSV with "
                                     "columns temperature_C, specimen, shear_rate_1_per_s, "
                                     "viscosity_kPa_s.")
-    p.add_argument("csv", type=Path)
+    p.add_argument("csv", type=Path, help="the rheometer data")
     p.add_argument("--paper-curve", type=Path, help="CSV of a reference curve to compare with "
                    "(temperature_C, shear_rate_1_per_s, viscosity_kPa_s)")
     p.add_argument("--shear-rate-0", type=_quantity("rate", positive=True), default=0.1,
                    help="fixed transition shear rate (default 0.1 1/s)")
-    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+    _add_output(p, Path("results/fit"))
+    _add_quiet(p)
     p.set_defaults(func=cmd_fit_viscosity)
 
     p = fsub.add_parser("compaction", help="compaction EOS table from 100 %% coverage trials",
                         description="Average compaction trials (CSV: trial, hencky_strain, "
                                     "pressure_bar) at fixed pressure levels into an EOS table.")
-    p.add_argument("csv", type=Path)
+    p.add_argument("csv", type=Path, help="the compaction data (hencky_strain, pressure_bar)")
     p.add_argument("--reference", type=Path, help="CSV (hencky_strain, pressure_bar) to compare with")
     p.add_argument("--p-max", type=_quantity("pressure", positive=True), default=120e5,
                    help="highest pressure level (default 120 bar)")
     p.add_argument("--levels", type=_at_least(2), default=20,
                    help="number of pressure levels (default 20)")
-    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+    _add_output(p, Path("results/fit"))
+    _add_quiet(p)
     p.set_defaults(func=cmd_fit_compaction)
 
     p = fsub.add_parser("friction", help="power-law mold friction from sensor pressures",
@@ -254,8 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="evaluate tau at the pair's mid-point only, as the paper does (biased "
                         "by about -4 %% in lambda); the default refines against the law "
                         "averaged over each pair")
-    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+    _add_output(p, Path("results/fit"))
+    _add_quiet(p)
     p.set_defaults(func=cmd_fit_friction)
 
     p = fsub.add_parser("thermal", help="conductivity and gap conductance from thermocouples",
@@ -267,8 +280,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mold-temperature", help="(default '145 degC')")
     p.add_argument("--initial-temperature", help="(default '24 degC')")
     p.add_argument("--height", help="stack height H (default '11 mm')")
-    p.add_argument("-o", "--output", type=Path, default=Path("results/fit"))
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+    _add_output(p, Path("results/fit"))
+    _add_quiet(p)
     p.set_defaults(func=cmd_fit_thermal)
 
     # material
@@ -277,8 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = msub.add_parser("show", help="validate a card and print its values in SI and derived "
                                      "quantities", description="Validate a material card (a "
                                      "built-in name or a path) and print it.")
-    p.add_argument("card", nargs="?", default="UPPH-GF-SMC")
-    _add_set(p)
+    p.add_argument("card", nargs="?", default="UPPH-GF-SMC",
+                   help="a built-in card's name or a card file (default UPPH-GF-SMC)")
+    _add_set(p, "card")
     p.set_defaults(func=cmd_material_show)
 
     # oned
@@ -287,9 +301,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "mold to end_after_switch; write timeseries.csv, profiles.csv, "
                                    "plots and a summary.")
     p.add_argument("case", type=Path, help="case YAML (see cases/)")
-    p.add_argument("-o", "--output", type=Path, help="output folder (default results/CASE/oned)")
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    _add_output(p, what="output folder (default results/CASE/oned)")
+    _add_quiet(p, "no progress, no summary")
     _add_set(p)
     p.set_defaults(func=cmd_oned)
 
@@ -299,12 +312,13 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(timeseries.csv files or their folders) in one figure, and a "
                                    "table of switch/fill times, peak forces and RMS differences "
                                    "against the first run.")
-    p.add_argument("runs", nargs="+", type=Path)
+    p.add_argument("runs", nargs="+", type=Path,
+                   help="timeseries.csv files or the folders holding them (1D or smcFoam)")
     p.add_argument("--label", action="append", help="a label per run, in order (repeatable)")
     p.add_argument("--case", type=Path, help="the case YAML, for F_max, the nominal pressure and the tool length (fill times)")
     _add_set(p)
-    p.add_argument("-o", "--output", type=Path, default=Path("results/compare"))
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+    _add_output(p, Path("results/compare"))
+    _add_quiet(p)
     p.set_defaults(func=cmd_compare)
 
     # OpenFOAM case
@@ -315,6 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", type=Path, help="case folder (default results/CASE/foam)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace an existing case folder built before")
+    _add_quiet(p)
     _add_set(p)
     p.set_defaults(func=cmd_build_case)
 
@@ -335,6 +350,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "the same case and report the SMC lost through the vent.")
     p.add_argument("dir", type=Path, help="case folder written by build-case")
     p.add_argument("--no-oned", action="store_true", help="skip the 1D model overlay")
+    _add_quiet(p)
     p.set_defaults(func=cmd_post)
 
     p = sub.add_parser("export", help="fiber orientation per element for structural analysis",
@@ -343,7 +359,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "mapping onto a part mesh: vtu (ParaView) or abaqus (.inp "
                                    "mesh plus <name>_orientation.csv per element label). SI (m).")
     p.add_argument("dir", type=Path, help="case folder written by build-case, after its run")
-    p.add_argument("--format", choices=["vtu", "abaqus"], default="vtu")
+    p.add_argument("--format", choices=["vtu", "abaqus"], default="vtu",
+                   help="vtu (ParaView) or abaqus (.inp deck and per-element CSV); default vtu")
     p.add_argument("-o", "--output", type=Path,
                    help="file to write (default DIR/results/orientation_<time>.vtu|.inp)")
     p.add_argument("--time", help="write time folder, e.g. 0.5 (default: the latest)")
@@ -356,6 +373,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mesh-unit", default="m",
                    help="with --map: the length unit of the mesh's coordinates (default m)")
     p.add_argument("--overwrite", action="store_true", help="replace files exported before")
+    _add_quiet(p)
     p.set_defaults(func=cmd_export)
 
     # report
@@ -363,18 +381,25 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Run the characterization fits on the measured data and plot "
                                    "the card's models: the main job until a case solver runs.")
     p.add_argument("--data", type=Path, default=Path("data"), help="folder of measured data")
-    p.add_argument("--card", default="UPPH-GF-SMC")
-    _add_set(p)
-    p.add_argument("-o", "--output", type=Path, default=Path("results/characterization"))
-    p.add_argument("--overwrite", action="store_true", help="replace results written before")
+    p.add_argument("--card", default="UPPH-GF-SMC",
+                   help="a built-in card's name or a card file (default UPPH-GF-SMC)")
+    _add_set(p, "card")
+    _add_output(p, Path("results/characterization"))
+    _add_quiet(p)
     p.set_defaults(func=cmd_report)
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
+    import contextlib
+    import io
+
     args = build_parser().parse_args(argv)
+    # -q: the command's own lines go; errors and warnings (stderr) stay
+    quiet = getattr(args, "quiet", False) and args.command != "run"
     try:
-        args.func(args)
+        with contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
+            args.func(args)
     except InputError as exc:
         print(f"foamsmc: error: {exc}", file=sys.stderr)
         return 2
