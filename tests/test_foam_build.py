@@ -542,3 +542,21 @@ def test_post_says_when_dictionaries_were_edited_after_build_case(case, built, t
     f.write_text(f.read_text().replace("nOuterCorrectors", "nOuterCorrectors 3; //", 1))
     text = (post_case(d, oned=False) / "summary.txt").read_text()
     assert "system/fvSolution differ from what case.yaml gives" in text
+
+
+def test_templates_are_package_data():
+    """Every case template is covered by pyproject's package-data patterns, so that an
+    installed foamsmc (not only this checkout) builds cases."""
+    import fnmatch
+    import tomllib
+
+    root = Path(__file__).resolve().parent.parent
+    patterns = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "package-data"]["foamsmc"]
+    files = [p.relative_to(root / "foamsmc").as_posix()
+             for p in (root / "foamsmc" / "templates").rglob("*") if p.is_file()]
+    assert len(files) >= 20
+    # setuptools' '*' does not cross '/'
+    missing = [f for f in files if not any(fnmatch.fnmatch(f, pat) and f.count("/") == pat.count("/")
+                                           for pat in patterns)]
+    assert not missing, missing

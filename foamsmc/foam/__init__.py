@@ -1,6 +1,6 @@
 """The OpenFOAM pipeline of a case: smcFoam case folders, runs and their results.
 
-- :mod:`.build` `foamsmc build-case`: the case folder from a validated case (templates/)
+- :mod:`.build` `foamsmc build-case`: the case folder from a validated case (foamsmc/templates/)
 - :mod:`.run`   `foamsmc run`: its Allrun, with a progress bar from the solver log
 - :mod:`.post`  `foamsmc post`: press.dat as timeseries.csv, plots, the 1D model overlay
 - :mod:`.export` `foamsmc export`: orientation and fiber volume fraction per element (vtu, abaqus)

@@ -1,6 +1,6 @@
 """`foamsmc build-case`: the smcFoam case folder of a validated case.
 
-Every file comes from a text template in templates/ (placeholders ``@name``, so OpenFOAM's
+Every file comes from a text template in foamsmc/templates/ (placeholders ``@name``, so OpenFOAM's
 and the shell's ``$`` stay as they are) filled with the case's values in SI; what the files
 hold is the contract of docs/foam_case_contract.md.  The mesh is block-structured and
 known here exactly (:class:`Mesh`); initial fields that depend on position are set by
@@ -22,10 +22,10 @@ import numpy as np
 
 from foamsmc.config.case import Case, write_case
 from foamsmc.errors import InputError
-from foamsmc.foam.environment import ROOT, foam_command
+from foamsmc.foam.environment import foam_command
 from foamsmc.oned.temperature import ChargeTemperature
 
-TEMPLATES = ROOT / "templates"
+TEMPLATES = Path(__file__).resolve().parents[1] / "templates"     # package data
 
 #: The files of a case, rendered from templates/ of the same path.
 FILES = ("system/blockMeshDict", "system/controlDict", "system/fvSchemes", "system/fvSolution",

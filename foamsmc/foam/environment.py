@@ -6,7 +6,7 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
-#: The checkout: etc/, templates/, build/.
+#: The checkout: etc/ (the environment) and build/ (OpenFOAM's source tree, smcFoam).
 ROOT = Path(__file__).resolve().parents[2]
 
 #: Lines of a failing step's log shown in the error.
