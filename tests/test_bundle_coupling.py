@@ -121,7 +121,7 @@ def test_post_writes_the_bundle_results(runs):
     from foamsmc.tables import read_csv as read_table
 
     case, press, _, d = runs["two_way"]
-    out = post_case(d, oned=False)
+    out = post_case(d)
     series = read_table(out / "bundles_timeseries.csv")
     assert series["t_s"][0] == 0 and series["t_s"][-1] == pytest.approx(press["t"][-1])
     # rods along the stretching direction stay along it, inextensible

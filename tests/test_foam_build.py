@@ -298,7 +298,7 @@ def test_post_converts_press_dat(case, built, tmp_path):
     d = tmp_path / "post"
     shutil.copytree(built, d)
     syn = _press_dat(d / "postProcessing/press.dat", case, repeat_from=2.5)
-    out = post_case(d, oned=False)
+    out = post_case(d)
     header, rows = _rows(out / "timeseries.csv")
     assert header == ["t_s", "t_rel_s", "h_mm", "hdot_mm_per_s", "F_kN", "mode"] + \
         [f"p_{n}_bar" for n in case.geometry.sensors] + ["smcMass_g", "smcOut_g"]
@@ -326,8 +326,9 @@ def test_post_warns_about_vent_loss_and_overlays_oned(case, built, tmp_path):
     d = tmp_path / "leak"
     shutil.copytree(built, d)
     _press_dat(d / "postProcessing/press.dat", case, vent_kg=0.01)   # 0.56 %
+    from foamsmc.oned import run
     with pytest.warns(VentLossWarning, match="vent"):
-        out = post_case(d, oned=True)
+        out = post_case(d, oned=run(case, progress=False))
     assert "WARNING" in (out / "summary.txt").read_text()
     assert (out / "results_vs_oned.png").is_file() and (out / "oned/timeseries.csv").is_file()
 
@@ -537,10 +538,10 @@ def test_post_says_when_dictionaries_were_edited_after_build_case(case, built, t
     d = tmp_path / "edited"
     shutil.copytree(built, d)
     _press_dat(d / "postProcessing/press.dat", case)
-    assert "differ from what case.yaml" not in (post_case(d, oned=False) / "summary.txt").read_text()
+    assert "differ from what case.yaml" not in (post_case(d) / "summary.txt").read_text()
     f = d / "system" / "fvSolution"
     f.write_text(f.read_text().replace("nOuterCorrectors", "nOuterCorrectors 3; //", 1))
-    text = (post_case(d, oned=False) / "summary.txt").read_text()
+    text = (post_case(d) / "summary.txt").read_text()
     assert "system/fvSolution differ from what case.yaml gives" in text
 
 

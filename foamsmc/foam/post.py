@@ -150,11 +150,12 @@ def write_gap(case_dir: Path, case, t_switch: float | None, out: Path) -> None:
                out / "gap.png")
 
 
-def post_case(case_dir: str | Path, oned: bool = True) -> Path:
+def post_case(case_dir: str | Path, oned=None) -> Path:
     """Write DIR/results/ from DIR/postProcessing/press.dat; returns the results folder.
 
-    ``oned``: also run the 1D model of the case stored at build time (DIR/case.yaml) into
-    results/oned/ and draw both in results_vs_oned.png.  orientation.png shows the fiber
+    ``oned``: a result of the 1D model (foamsmc.oned.run; the CLI solves it for the case
+    stored at build time, DIR/case.yaml) written into results/oned/ and drawn with the run in
+    results_vs_oned.png; None: no overlay.  orientation.png shows the fiber
     orientation along the strip at the last write time.  Warns (VentLossWarning) if the
     SMC lost through the vent reaches :data:`MAX_VENT_LOSS` of the initial mass.
     """
@@ -186,7 +187,7 @@ def post_case(case_dir: str | Path, oned: bool = True) -> Path:
     return out
 
 
-def _write_results(d: Path, case, data, notes: list[str], out: Path, oned: bool) -> None:
+def _write_results(d: Path, case, data, notes: list[str], out: Path, oned) -> None:
     from foamsmc import plots
     from foamsmc.oned import output
     fr = frame(data)
@@ -205,12 +206,10 @@ def _write_results(d: Path, case, data, notes: list[str], out: Path, oned: bool)
             f"{case.name} (smcFoam) at t = {cells.time:g} s"), out / "orientation.png")
     if case.geometry.sensors and write_times(d, gap.FIELDS):
         write_gap(d, case, switch_time(data), out)
-    if oned:
-        from foamsmc.oned import run
-        result = run(case, progress=False)
-        output.write(result, out / "oned")
-        plots.save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(result))], case),
-              out / "results_vs_oned.png")
+    if oned is not None:
+        output.write(oned, out / "oned")
+        plots.save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(oned))], case),
+                   out / "results_vs_oned.png")
     text = summary(data, case, d)
     if (d / "constant" / "bundleProperties").is_file():      # a run with bundles (issue 6)
         from foamsmc.foam import bundle_results
