@@ -84,8 +84,10 @@ class Outputs:
         (tmp / MARK).write_text("results written by foamsmc; --overwrite may replace this folder\n")
         old = None
         if self.folder.exists():                  # --overwrite: keep the old until the swap
-            old = self.folder.with_name(f".{self.folder.name}.old")
-            shutil.rmtree(old, ignore_errors=True)
+            # a name of its own (never a user's entry beside the target)
+            old = Path(tempfile.mkdtemp(prefix=f".{self.folder.name}.", suffix=".old",
+                                        dir=self.folder.parent))
+            os.rmdir(old)
             os.replace(self.folder, old)
         os.replace(tmp, self.folder)
         if old is not None:

@@ -398,3 +398,95 @@ def test_overwrite_replaces_only_a_results_folder(tmp_path, capsys):
     assert main(["compare", str(run), "-o", str(out)]) == 0
     assert main(["compare", str(run), "-o", str(out), "--overwrite"]) == 0     # its own: replaced
     assert (out / "compare.csv").is_file()
+
+
+# ---------------------------------------------------------------- output handling, as a family
+_ENTRY = st.sampled_from(["file", "folder", "marked folder", "folder with a folder"])
+
+
+def _make(path: Path, kind: str) -> None:
+    from foamsmc.outputs import MARK
+    if kind == "file":
+        path.write_text("a user's file\n")
+        return
+    path.mkdir()
+    (path / "old.csv").write_text("old\n")
+    if kind == "marked folder":
+        (path / MARK).write_text("x\n")
+    if kind == "folder with a folder":
+        (path / "cad").mkdir()
+        (path / "cad" / "part.step").write_text("geometry\n")
+
+
+def _tree(root: Path) -> dict:
+    return {p.relative_to(root).as_posix(): (p.read_bytes() if p.is_file() else None)
+            for p in sorted(root.rglob("*"))}
+
+
+@given(target=st.sampled_from(["absent", "file", "under a file", "empty folder", "folder",
+                               "marked folder", "folder with a folder"]),
+       siblings=st.lists(st.sampled_from(["notes.txt", ".out.old", ".out.x.part", "out2"]),
+                         unique=True, max_size=3),
+       shared=st.booleans(), overwrite=st.booleans(), fail=st.booleans())
+@settings(max_examples=int(os.environ.get("OUTPUT_EXAMPLES", 120)))
+def test_output_handling_never_loses_what_it_was_not_asked_to_replace(
+        tmp_path_factory, target, siblings, shared, overwrite, fail):
+    """Every state of the output location (absent, a file, under a file, empty, with results,
+    with foamsmc's mark, holding a user's sub-folder; beside other entries, also ones named
+    like foamsmc's temporary folders), with and without --overwrite, for a folder a command
+    owns and for files in a shared folder, with the write succeeding or failing half-way:
+    refused before anything is written, or done; entries beside the target never touched; a
+    failed write leaves everything as it was; a replaced folder holds the new results only."""
+    from foamsmc.outputs import MARK, Outputs
+
+    root = tmp_path_factory.mktemp("out")
+    for name in siblings:
+        _make(root / name, "file" if "." in name[1:] else "marked folder")
+    out = root / "out"
+    if target == "under a file":
+        _make(out, "file")
+        out = out / "sub"
+    elif target == "empty folder":
+        out.mkdir()
+    elif target != "absent":
+        _make(out, target)
+    before = _tree(root)
+    names = ["result.csv", "result.png"]
+    try:
+        o = Outputs(out, files=names if shared else None, overwrite=overwrite)
+    except InputError as exc:
+        assert str(exc).startswith(str(out)) and _tree(root) == before
+        assert _refused(target, shared, overwrite), (target, shared, overwrite)
+        return
+    assert not _refused(target, shared, overwrite), (target, shared, overwrite)
+    try:
+        with o.writing() as tmp:
+            (tmp / "result.csv").write_text("new\n")
+            if fail:
+                raise RuntimeError("the solve failed half-way")
+            (tmp / "result.png").write_text("png\n")
+    except RuntimeError:
+        assert _tree(root) == before                      # nothing half-written, nothing lost
+        return
+    after = _tree(root)
+    inside = f"{out.relative_to(root).as_posix()}/"
+    assert {k: v for k, v in after.items() if not k.startswith(inside) and k != inside[:-1]} \
+        == {k: v for k, v in before.items() if not k.startswith(inside) and k != inside[:-1]}
+    assert (out / "result.csv").read_text() == "new\n"
+    if shared:                                # files in a shared folder: the others stay
+        kept = {k: v for k, v in before.items() if k.startswith(inside)
+                and k[len(inside):] not in names}
+        assert all(after.get(k) == v for k, v in kept.items())
+    else:                                     # the folder is the results, and nothing else
+        assert sorted(p.name for p in out.iterdir()) == sorted(names + [MARK])
+
+
+def _refused(target: str, shared: bool, overwrite: bool) -> bool:
+    """What the output check must refuse: not a folder; a folder a command owns that holds
+    anything, unless --overwrite and foamsmc wrote it or it holds no folder of the user's
+    (the shared folder's existing files here are never the command's own names)."""
+    if target in ("file", "under a file"):
+        return True
+    if shared or target in ("absent", "empty folder"):
+        return False
+    return not overwrite or target == "folder with a folder"
