@@ -28,7 +28,7 @@ def find_timeseries(path: str | Path) -> Path:
 
 def load_frame(path: str | Path) -> dict[str, np.ndarray]:
     """A run's timeseries as a frame (see foamsmc.oned.output.frame), ``t_plot`` added."""
-    from foamsmc.oned.output import read_timeseries
+    from foamsmc.timeseries import read_timeseries
     fr = read_timeseries(find_timeseries(path))
     t = fr["t"]
     rel = fr.get("t_rel")

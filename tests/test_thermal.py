@@ -153,3 +153,18 @@ def test_fv_step_rejects_wrong_profile_shape():
     s = th.SlabConduction(10, KAPPA, RHO, CP)
     with pytest.raises(ValueError, match="10 cell temperatures"):
         s.step(np.full(9, T0), 1.0, H)
+
+
+def test_preheated_profile_is_the_robin_slab_series():
+    """The pre-heating shared by the 1D model and smcFoam's 0/T (materials.thermal) against the
+    exact series of a slab heated through the gap conductance with an adiabatic top."""
+    import numpy as np
+
+    from foamsmc.materials.thermal import preheated_profile, robin_slab_series
+    h0, kappa, rho, cp, k = 4.5e-3, 0.163, 1480.0, 1530.0, 403.0
+    T = preheated_profile(90, h0, kappa, rho, cp, k, 297.15, 418.15, 10.0)
+    z = (np.arange(90) + 0.5) * h0 / 90
+    exact = robin_slab_series(z, 10.0, h0, kappa, k, rho, cp, 297.15, 418.15)
+    assert np.abs(T - exact).max() < 0.05
+    assert np.array_equal(preheated_profile(8, h0, kappa, rho, cp, k, 297.15, 418.15, 0.0),
+                          np.full(8, 297.15))

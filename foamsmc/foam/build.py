@@ -23,7 +23,6 @@ import numpy as np
 from foamsmc.config.case import Case, write_case
 from foamsmc.errors import InputError
 from foamsmc.foam.environment import foam_command
-from foamsmc.oned.temperature import ChargeTemperature
 
 TEMPLATES = Path(__file__).resolve().parents[1] / "templates"     # package data
 
@@ -217,7 +216,7 @@ class Mesh:
 def stack_temperature(case: Case) -> np.ndarray:
     """Temperature (K) of the pre-heated stack at the heights of the mesh's cell layers.
 
-    ChargeTemperature's conduction profile (``process.preheat_time`` on the bottom mold,
+    The pre-heating's conduction profile (``process.preheat_time`` on the bottom mold,
     gap conductance, adiabatic top) on a slab grid of r * cells_z cells, r the smallest odd
     number that makes it at least as fine as ``numerics.oned.thickness_cells``: a slab
     cell centre then lies at each layer centre z_k = (k + 1/2) h0 / cells_z.
@@ -233,14 +232,15 @@ def stack_temperature_slabs(case: Case) -> tuple[np.ndarray, np.ndarray]:
     the slab faces z (m, r * cells_z + 1 of them) and each slab's temperature (K). setFields
     gives a cell the value of the slab its centre lies in, on any mesh of the gap; on the
     case's own mesh every layer centre is a slab centre."""
+    from foamsmc.materials.thermal import preheated_profile
     nz = case.numerics.foam.cells_z
     r = max(1, -(-case.numerics.oned.thickness_cells // nz))
     r += 1 - r % 2
-    oned = case.numerics.oned.model_copy(update={"temperature": "conduction",
-                                                 "thickness_cells": r * nz})
-    fine = case.model_copy(update={"numerics": case.numerics.model_copy(update={"oned": oned})})
-    profile = ChargeTemperature(fine).profile
-    return np.linspace(0.0, case.geometry.stack_height, r * nz + 1), profile
+    m, p, h0 = case.material, case.process, case.geometry.stack_height
+    profile = preheated_profile(r * nz, h0, m.thermal.conductivity, m.density,
+                                m.thermal.specific_heat, m.thermal.gap_conductance,
+                                p.initial_temperature, p.mold_temperature, p.preheat_time)
+    return np.linspace(0.0, h0, r * nz + 1), profile
 
 
 def initial_orientation(case: Case, mesh: Mesh | None = None) -> np.ndarray | None:

@@ -77,7 +77,7 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
     from foamsmc import plots
     from foamsmc.bundles.fields import cell_fields
     from foamsmc.foam.build import Mesh
-    from foamsmc.oned.output import write_csv
+    from foamsmc.timeseries import write_csv
 
     d = Path(case_dir)
     area = case.material.fibers.bundle_area

@@ -43,7 +43,7 @@ def frame(data: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     fr = {"t": t, "t_rel": np.where(t >= ts, t - ts, np.nan) if ts is not None
           else np.full_like(t, np.nan)}
     fr["t_plot"] = t - (ts or 0.0)
-    from foamsmc.oned.output import unit_of
+    from foamsmc.timeseries import unit_of
     keys = [k for k in COLUMNS if k in data] + ["mode"] \
         + [k for k in data if k.startswith("p_")] + ["smcMass", "smcOut"]
     for key in keys:
@@ -127,9 +127,8 @@ def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
 def write_gap(case_dir: Path, case, t_switch: float | None, out: Path) -> None:
     """results/gap.csv and gap.png: the plug-flow departure (foamsmc.foam.gap) under each
     sensor at every write time, and its profiles at the case's profile times (t_rel)."""
-    from foamsmc import plots
+    from foamsmc import plots, timeseries
     from foamsmc.foam import gap
-    from foamsmc.oned import output
 
     stations = {name: s.x for name, s in case.geometry.sensors.items()}
     survey = gap.survey(case_dir, stations)
@@ -141,7 +140,7 @@ def write_gap(case_dir: Path, case, t_switch: float | None, out: Path) -> None:
         fr[f"u_mean_{name}"] = units.to(hist[f"u_mean_{name}"], "mm/s")
         for key in ("shear", "z_peak", "dT", "eta_ratio"):
             fr[f"{key}_{name}"] = hist[f"{key}_{name}"]
-    output.write_csv(out / "gap.csv", *output.timeseries_rows(fr))
+    timeseries.write_csv(out / "gap.csv", *timeseries.timeseries_rows(fr))
     times = [t0 + w for w in case.output.profile_times]
     times = [t for t in times if hist["t"][0] - 0.05 <= t <= hist["t"][-1] + 0.05] \
         or list(np.linspace(hist["t"][0], hist["t"][-1], 4))
@@ -188,10 +187,9 @@ def post_case(case_dir: str | Path, oned=None) -> Path:
 
 
 def _write_results(d: Path, case, data, notes: list[str], out: Path, oned) -> None:
-    from foamsmc import plots
-    from foamsmc.oned import output
+    from foamsmc import plots, timeseries
     fr = frame(data)
-    output.write_csv(out / "timeseries.csv", *output.timeseries_rows(fr))
+    timeseries.write_csv(out / "timeseries.csv", *timeseries.timeseries_rows(fr))
     shown = dict(fr)
     for k in ("Axx", "Ayy"):                       # press.dat of runs before the orientation
         shown.setdefault(k, np.full_like(fr["t"], np.nan))
@@ -206,7 +204,8 @@ def _write_results(d: Path, case, data, notes: list[str], out: Path, oned) -> No
             f"{case.name} (smcFoam) at t = {cells.time:g} s"), out / "orientation.png")
     if case.geometry.sensors and write_times(d, gap.FIELDS):
         write_gap(d, case, switch_time(data), out)
-    if oned is not None:
+    if oned is not None:                           # a 1D result given by the caller
+        from foamsmc.oned import output
         output.write(oned, out / "oned")
         plots.save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(oned))], case),
                    out / "results_vs_oned.png")

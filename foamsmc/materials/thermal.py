@@ -279,3 +279,18 @@ class SlabConduction:
                     T = self.step(T, dt, gap(t + 0.5 * dt))
             out[i] = T
         return out
+
+
+def preheated_profile(cells: int, h0: float, kappa: float, rho: float, cp: float, k: float,
+                      T0: float, TM: float, preheat_time: float) -> np.ndarray:
+    """Temperature (K) of ``cells`` equal layers of a stack h0 thick, uniform at T0, after
+    lying ``preheat_time`` on the bottom mold at TM (gap conductance k) with its top
+    adiabatic (model.md §1.5): the initial state of the 1D model and of smcFoam's 0/T. The
+    verification is :func:`robin_slab_series`."""
+    slab = SlabConduction(cells, kappa, rho, cp, bottom=Contact(k, TM), top=None)
+    T = np.full(int(cells), float(T0))
+    if preheat_time > 0:
+        n = max(20, int(np.ceil(preheat_time / 0.05)))
+        for _ in range(n):
+            T = slab.step(T, preheat_time / n, h0)
+    return T

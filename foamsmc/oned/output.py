@@ -12,8 +12,10 @@ import numpy as np
 
 from foamsmc import units
 from foamsmc.oned.solver import Result
+from foamsmc.timeseries import (BREAKDOWN, COLUMN_FORMAT, UNITS, column_key,  # noqa: F401
+                                 column_name, read_timeseries, timeseries_rows, unit_of,
+                                 write_csv)
 
-BREAKDOWN = ("F_compaction", "F_matrix", "F_fiber", "F_friction")
 
 
 def sensor_pressures(result: Result) -> dict[str, np.ndarray]:
@@ -60,74 +62,6 @@ def frame(result: Result) -> dict[str, np.ndarray]:
     return fr
 
 
-#: Engineers' units of the timeseries columns (1D and smcFoam), in the CSV headers as
-#: <key>_<unit> (``F_kN``, ``p_P1_bar``, ``hdot_mm_per_s``); dimensionless columns keep their
-#: key. The frames (and the readers) use the keys.
-UNITS = {"t": "s", "t_rel": "s", "h": "mm", "hdot": "mm/s", "F": "kN", "X": "mm",
-         "T_avg": "degC", "smcMass": "g", "smcOut": "g", **{k: "kN" for k in BREAKDOWN}}
-
-
-def unit_of(key: str) -> str | None:
-    """The unit of a timeseries (or gap.csv) column, None if dimensionless."""
-    if key.startswith("p_"):
-        return "bar"
-    if key.startswith("u_mean_"):
-        return "mm/s"
-    return UNITS.get(key)
-
-
-def _suffix(unit: str) -> str:
-    return unit.replace("/", "_per_")
-
-
-def column_name(key: str) -> str:
-    unit = unit_of(key)
-    return key if unit is None else f"{key}_{_suffix(unit)}"
-
-
-def column_key(name: str) -> str:
-    """The key of a CSV column written by :func:`column_name`; an older run's plain key is
-    its own key."""
-    for suffix in {_suffix(u) for u in (*UNITS.values(), unit_of("p_"), unit_of("u_mean_"))}:
-        key = name[:-len(suffix) - 1]
-        if name.endswith("_" + suffix) and key and column_name(key) == name:
-            return key
-    return name
-
-
-def read_timeseries(path: str | Path, required=("t", "F")) -> dict[str, np.ndarray]:
-    """A timeseries.csv (or gap.csv) as a frame keyed like :func:`frame`, from the headers of
-    this version (with units) or of older runs (without)."""
-    from foamsmc.errors import InputError
-    from foamsmc.tables import read_csv
-    raw = read_csv(path, text_columns=("mode",), empty_as_nan=True)
-    fr = {column_key(k): v for k, v in raw.items()}
-    missing = [k for k in required if k not in fr]
-    if missing:
-        raise InputError(f"missing columns {', '.join(column_name(k) for k in missing)}",
-                         file=str(path))
-    return fr
-
-
-#: Columns of timeseries.csv with their number formats (empty cells for NaN).
-COLUMN_FORMAT = {"t": ".6f", "t_rel": ".6f", "h": ".6f", "hdot": ".6f", "F": ".4f", "X": ".4f",
-                 "mode": "s", "T_avg": ".4f", "Axx": ".6f", "Ayy": ".6f", "Axy": ".6f"}
-
-
-def timeseries_rows(fr: dict[str, np.ndarray]) -> tuple[list[str], list[list[str]]]:
-    """Header and rows of timeseries.csv from a frame (column names shared with smcFoam's post)."""
-    keys = [k for k in fr if k != "t_plot"]
-    fmts = [COLUMN_FORMAT.get(k, ".5f" if k.startswith("p_") else ".4f") for k in keys]
-    rows = []
-    for i in range(len(fr["t"])):
-        row = []
-        for k, f in zip(keys, fmts):
-            v = fr[k][i]
-            row.append(str(v) if f == "s" else ("" if np.isnan(v) else format(v, f)))
-        rows.append(row)
-    return [column_name(k) for k in keys], rows
-
-
 def profile_records(result: Result) -> list[tuple[float, object]]:
     """(requested t_rel, record) nearest each of the case's profile times."""
     t = result.series("t")
@@ -138,15 +72,6 @@ def profile_records(result: Result) -> list[tuple[float, object]]:
         if abs(t[i] - (t0 + want)) < 0.05 + 1e-9 or want == result.case.output.profile_times[-1]:
             out.append((want, result.records[i]))
     return out
-
-
-def write_csv(path: Path, header, rows) -> None:
-    tmp = path.with_suffix(".csv.part")
-    with tmp.open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(header)
-        w.writerows(rows)
-    tmp.replace(path)
 
 
 def write(result: Result, outdir: str | Path, wall_time: float | None = None) -> Path:

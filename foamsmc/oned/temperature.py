@@ -39,16 +39,12 @@ class ChargeTemperature:
         self.fourier = 0.0
         if self.model == "conduction":
             mold = thermal.Contact(self.k, self.TM)
+            # the upper mold touches: t = 0 of the 1D model, both sides in contact
             self.slab = thermal.SlabConduction(num.thickness_cells, self.kappa, self.rho, self.cp,
-                                               bottom=mold, top=None)
-            T = np.full(num.thickness_cells, self.T0)
-            h0 = case.geometry.stack_height
-            if p.preheat_time > 0:  # lying on the bottom mold, top side adiabatic
-                n = max(20, int(np.ceil(p.preheat_time / 0.05)))
-                for _ in range(n):
-                    T = self.slab.step(T, p.preheat_time / n, h0)
-            self.slab.top = mold    # the upper mold touches: t = 0 of the 1D model
-            self.profile = T
+                                               bottom=mold, top=mold)
+            self.profile = thermal.preheated_profile(
+                num.thickness_cells, case.geometry.stack_height, self.kappa, self.rho, self.cp,
+                self.k, self.T0, self.TM, p.preheat_time)
         else:
             self.profile = None
 

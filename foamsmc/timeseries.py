@@ -1,0 +1,89 @@
+"""The timeseries format shared by the 1D model and smcFoam's post (timeseries.csv, gap.csv):
+column keys, their engineers' units in the headers (``F_kN``, ``p_P1_bar``), number formats,
+the writer and the reader (which also takes older runs' headers without units)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+#: The force breakdown's columns (kN).
+BREAKDOWN = ("F_compaction", "F_matrix", "F_fiber", "F_friction")
+
+#: Engineers' units of the timeseries columns (1D and smcFoam), in the CSV headers as
+#: <key>_<unit> (``F_kN``, ``p_P1_bar``, ``hdot_mm_per_s``); dimensionless columns keep their
+#: key. The frames (and the readers) use the keys.
+UNITS = {"t": "s", "t_rel": "s", "h": "mm", "hdot": "mm/s", "F": "kN", "X": "mm",
+         "T_avg": "degC", "smcMass": "g", "smcOut": "g", **{k: "kN" for k in BREAKDOWN}}
+
+
+def unit_of(key: str) -> str | None:
+    """The unit of a timeseries (or gap.csv) column, None if dimensionless."""
+    if key.startswith("p_"):
+        return "bar"
+    if key.startswith("u_mean_"):
+        return "mm/s"
+    return UNITS.get(key)
+
+
+def _suffix(unit: str) -> str:
+    return unit.replace("/", "_per_")
+
+
+def column_name(key: str) -> str:
+    unit = unit_of(key)
+    return key if unit is None else f"{key}_{_suffix(unit)}"
+
+
+def column_key(name: str) -> str:
+    """The key of a CSV column written by :func:`column_name`; an older run's plain key is
+    its own key."""
+    for suffix in {_suffix(u) for u in (*UNITS.values(), unit_of("p_"), unit_of("u_mean_"))}:
+        key = name[:-len(suffix) - 1]
+        if name.endswith("_" + suffix) and key and column_name(key) == name:
+            return key
+    return name
+
+
+def read_timeseries(path: str | Path, required=("t", "F")) -> dict[str, np.ndarray]:
+    """A timeseries.csv (or gap.csv) as a frame keyed like foamsmc.oned.output.frame, from the headers of
+    this version (with units) or of older runs (without)."""
+    from foamsmc.errors import InputError
+    from foamsmc.tables import read_csv
+    raw = read_csv(path, text_columns=("mode",), empty_as_nan=True)
+    fr = {column_key(k): v for k, v in raw.items()}
+    missing = [k for k in required if k not in fr]
+    if missing:
+        raise InputError(f"missing columns {', '.join(column_name(k) for k in missing)}",
+                         file=str(path))
+    return fr
+
+
+#: Columns of timeseries.csv with their number formats (empty cells for NaN).
+COLUMN_FORMAT = {"t": ".6f", "t_rel": ".6f", "h": ".6f", "hdot": ".6f", "F": ".4f", "X": ".4f",
+                 "mode": "s", "T_avg": ".4f", "Axx": ".6f", "Ayy": ".6f", "Axy": ".6f"}
+
+
+def timeseries_rows(fr: dict[str, np.ndarray]) -> tuple[list[str], list[list[str]]]:
+    """Header and rows of timeseries.csv from a frame (column names shared with smcFoam's post)."""
+    keys = [k for k in fr if k != "t_plot"]
+    fmts = [COLUMN_FORMAT.get(k, ".5f" if k.startswith("p_") else ".4f") for k in keys]
+    rows = []
+    for i in range(len(fr["t"])):
+        row = []
+        for k, f in zip(keys, fmts):
+            v = fr[k][i]
+            row.append(str(v) if f == "s" else ("" if np.isnan(v) else format(v, f)))
+        rows.append(row)
+    return [column_name(k) for k in keys], rows
+
+
+def write_csv(path: Path, header, rows) -> None:
+    tmp = path.with_suffix(".csv.part")
+    with tmp.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+    tmp.replace(path)
