@@ -155,6 +155,14 @@ def cmd_compare(a) -> None:
     print(f"\nwrote {a.output}/compare.png and compare.csv")
 
 
+def cmd_study(a) -> None:
+    from foamsmc.study import run_study
+    out = a.output or Path("results") / f"study_{a.case.stem}"
+    table = run_study(a.case, a.vary, out, a.solver, a.overrides)
+    print((table).read_text().rstrip())
+    print(f"\nwrote {table} and {out}/study.png; the runs in {out}/runs/")
+
+
 # ---------------------------------------------------------------- OpenFOAM case
 def cmd_build_case(a) -> None:
     from foamsmc.config.case import load_case
@@ -328,6 +336,23 @@ def build_parser() -> argparse.ArgumentParser:
     _add_output(p, Path("results/compare"))
     _add_quiet(p)
     p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("study", help="a parameter study of a case: every combination of values",
+                       description="Run the case for every combination of the --vary values "
+                                   "(1D model or smcFoam), one folder per run; a run already "
+                                   "done is kept, so a study resumes and grows. Then one "
+                                   "overlay figure (study.png) and a table (study.csv).")
+    p.add_argument("case", type=Path, help="case YAML (see cases/)")
+    p.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
+                   help="a key and its values, e.g. --vary process.mold_temperature='140 degC,"
+                        "150 degC' (repeatable: the combinations of all)")
+    p.add_argument("--solver", choices=["oned", "foam"], default="oned",
+                   help="the 1D model (default) or smcFoam (build-case, run, post per run)")
+    p.add_argument("-o", "--output", type=Path,
+                   help="study folder, resumed if it exists (default results/study_CASE)")
+    _add_quiet(p)
+    _add_set(p)
+    p.set_defaults(func=cmd_study)
 
     # OpenFOAM case
     p = sub.add_parser("build-case", help="write the smcFoam case folder of a case",

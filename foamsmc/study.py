@@ -1,0 +1,129 @@
+"""`foamsmc study`: a parameter study of one case, by the 1D model or smcFoam.
+
+Every combination of the ``--vary key=v1,v2,...`` values (each a ``--set`` override, validated
+before anything runs) is one run in OUT/runs/<name>/; a run whose results are there already is
+not run again, so a stopped study resumes. The runs are then compared (foamsmc.compare): one
+overlay figure (study.png) and one table (study.csv: the varied values, switch and fill
+times, peak and final force, final A_xx, RMS differences against the first run).
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from foamsmc.errors import InputError
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One run of a study: its overrides (key, value) and its folder name."""
+    overrides: tuple[tuple[str, str], ...]
+
+    @property
+    def name(self) -> str:
+        parts = [f"{k.rsplit('.', 1)[-1]}-{v}" for k, v in self.overrides]
+        return re.sub(r"[^A-Za-z0-9_.-]+", "", "_".join(parts).replace(" ", "")) or "base"
+
+    @property
+    def sets(self) -> list[str]:
+        return [f"{k}={v}" for k, v in self.overrides]
+
+
+def split_values(text: str) -> list[str]:
+    """``v1,v2,...`` split at the commas outside brackets (a value may be a list)."""
+    out, depth, cur = [], 0, ""
+    for ch in text:
+        depth += (ch in "[{(") - (ch in "]})")
+        if ch == "," and depth == 0:
+            out.append(cur.strip())
+            cur = ""
+        else:
+            cur += ch
+    out.append(cur.strip())
+    return [v for v in out if v]
+
+
+def variants(vary: list[str]) -> list[Variant]:
+    """The combinations of ``key=v1,v2,...`` items, the first key varying slowest."""
+    axes = []
+    for item in vary:
+        key, sep, values = item.partition("=")
+        if not sep or not key.strip() or not split_values(values):
+            raise InputError(f"--vary {item!r}: expected key=value1,value2,... (e.g. "
+                             "process.mold_temperature='140 degC,150 degC')", key="--vary")
+        axes.append([(key.strip(), v) for v in split_values(values)])
+    if len({k for k, _ in (a[0] for a in axes)}) != len(axes):
+        raise InputError("a key is given to --vary twice", key="--vary")
+    out = [Variant(tuple(c)) for c in itertools.product(*axes)]
+    names = [v.name for v in out]
+    if len(set(names)) != len(names):
+        raise InputError("two combinations give the same run name; give values that differ "
+                         "in letters or digits", key="--vary")
+    return out
+
+
+def run_study(case_file: str | Path, vary: list[str], out: Path, solver: str = "oned",
+              overrides: list[str] | None = None, progress=print) -> Path:
+    """Run (or resume) the study into ``out``; returns study.csv's path."""
+    from foamsmc.compare import compare
+    from foamsmc.config.case import load_case
+
+    if solver not in ("oned", "foam"):
+        raise InputError(f"--solver {solver!r}: expected oned or foam", key="--solver")
+    base = list(overrides or [])
+    runs = variants(vary)
+    cases = [load_case(case_file, base + v.sets) for v in runs]     # all checked first
+    out.mkdir(parents=True, exist_ok=True)
+    folders = []
+    for i, (v, case) in enumerate(zip(runs, cases), 1):
+        d = out / "runs" / v.name
+        series = (d if solver == "oned" else d / "results") / "timeseries.csv"
+        folders.append(series.parent)
+        if series.is_file():
+            progress(f"[{i}/{len(runs)}] {v.name}: done before, kept")
+            continue
+        progress(f"[{i}/{len(runs)}] {v.name}: {' '.join(v.sets)}")
+        if solver == "oned":
+            _run_oned(case, d)
+        else:
+            _run_foam(case, d)
+    compare(folders, [v.name for v in runs], out, cases[0])
+    return _table(out, runs)
+
+
+def _run_oned(case, d: Path) -> None:
+    from foamsmc.oned import output, run
+    from foamsmc.outputs import Outputs
+    target = Outputs(d, overwrite=True)
+    result = run(case, progress=False)
+    with target.writing() as tmp:
+        output.write(result, tmp)
+
+
+def _run_foam(case, d: Path) -> None:
+    from foamsmc.foam import build_case, post_case, run_case
+    if not (d / "case.yaml").is_file():
+        build_case(case, d, overwrite=True)
+    run_case(d, resume=(d / "postProcessing" / "press.dat").is_file(), progress=False)
+    post_case(d)
+
+
+def _table(out: Path, runs: list[Variant]) -> Path:
+    """study.csv: the varied values beside compare's columns; study.png its figure."""
+    with open(out / "compare.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    keys = [k for k, _ in runs[0].overrides]
+    path = out / "study.csv"
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["run", *keys, *[k for k in rows[0] if k != "run"]])
+        for v, r in zip(runs, rows):
+            w.writerow([v.name, *[val for _, val in v.overrides],
+                        *[r[k] for k in r if k != "run"]])
+    (out / "compare.png").replace(out / "study.png")
+    (out / "compare.csv").unlink()
+    return path
