@@ -633,3 +633,24 @@ def test_fiber_stress_is_weighted_once_by_the_smc_fraction(tmp_path):
           f"{alpha[front].max():.3f} (full cells within {sxx[full].std() / ref:.1e})")
     assert front.any() and ref > 0
     assert np.all(np.abs(ratio - 1) < 0.25)
+
+
+def test_a_diverging_run_stops_saying_where_and_when(tmp_path):
+    """smcFoam's divergence check (divergenceCheck.H): a speed beyond maxVelocity or a force
+    that is not finite stops the run with the time, the outer iteration, the force and the
+    largest speed with its cell, and what to try. Triggered here by a limit below the tiny
+    strip's closing speed, 1 mm/s."""
+    from foamsmc.foam.run import FoamRunError
+
+    d = build_case(tiny("output.max_time=20 ms"), tmp_path / "diverging")
+    f = d / "system" / "fvSolution"
+    f.write_text(f.read_text().replace("    forceTolerance", "    maxVelocity 1e-4;\n"
+                                       "    forceTolerance", 1))
+    with pytest.raises(FoamRunError) as e:
+        run_case(d, progress=False)
+    text = str(e.value)
+    assert "the pressure-velocity iterations diverged at t = " in text
+    assert "outer iteration 1: press force" in text and "maxVelocity 0.0001 m/s" in text
+    assert "largest speed" in text and "numerics.foam.max_delta_t" in text
+    assert re.search(r"the largest speed, \S+ m/s, in cell \d+ at \(", (d / "log.smcFoam").read_text())
+    assert (d / "0" / "U").is_file()                                  # nothing lost

@@ -223,6 +223,8 @@ int main(int argc, char *argv[])
             Info<< "PIMPLE: force " << pimple.force() << " N, change "
                 << pimple.forceChange() << endl;
 
+            #include "divergenceCheck.H"
+
             #include "pressConstraint.H"
         }
 
