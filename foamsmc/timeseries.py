@@ -58,6 +58,12 @@ def read_timeseries(path: str | Path, required=("t", "F")) -> dict[str, np.ndarr
     if missing:
         raise InputError(f"missing columns {', '.join(column_name(k) for k in missing)}",
                          file=str(path))
+    if "t" in fr:
+        back = np.flatnonzero(np.diff(fr["t"]) <= 0)
+        if back.size:                    # the data line after the header line 1
+            raise InputError(f"the time does not increase: {fr['t'][back[0] + 1]:g} s after "
+                             f"{fr['t'][back[0]]:g} s (not one run's history?)",
+                             file=str(path), line=int(back[0]) + 3)
     return fr
 
 

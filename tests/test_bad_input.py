@@ -490,3 +490,12 @@ def _refused(target: str, shared: bool, overwrite: bool) -> bool:
     if shared or target in ("absent", "empty folder"):
         return False
     return not overwrite or target == "folder with a folder"
+
+
+def test_compare_refuses_a_timeseries_whose_time_goes_back(tmp_path, capsys):
+    f = tmp_path / "timeseries.csv"
+    f.write_text("t_s,F_kN\n0.0,1\n0.1,2\n0.1,3\n0.2,4\n")
+    assert main(["compare", str(f), "-o", str(tmp_path / "c")]) == 2
+    err = capsys.readouterr().err
+    assert f"{f}:4" in err and "the time does not increase" in err
+    assert not (tmp_path / "c").exists()
