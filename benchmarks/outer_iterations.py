@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from foamsmc.foam import dictionary
+
 
 
 def window_stop(F: np.ndarray, tol: float, window: int = 5) -> int | None:
@@ -46,7 +48,7 @@ def one_step(run: Path, time: str, work: Path, iterations: int, stabilisation: f
     work.mkdir(parents=True)
     for item in (time, "constant", "system"):
         shutil.copytree(run / item, work / item)
-    dt = float(re.search(r"maxDeltaT\s+([^;]+);", (run / "system/controlDict").read_text())[1])
+    dt = dictionary.number(run / "system/controlDict", "maxDeltaT")
     sub = [(work / "system/controlDict", r"^endTime\s+[^;]+;", f"endTime {float(time) + dt:.12g};"),
            (work / "system/controlDict", r"^startFrom\s+[^;]+;", "startFrom latestTime;"),
            (work / "system/fvSolution", r"^(\s*)nOuterCorrectors\s+\d+;", rf"\1nOuterCorrectors {iterations};"),

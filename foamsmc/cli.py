@@ -195,15 +195,12 @@ def cmd_run(a) -> None:
 
 
 def cmd_post(a) -> None:
-    from foamsmc.config.case import load_case
+    from foamsmc.foam.dictionary import built_case
     from foamsmc.foam.post import post_case
     oned = None
     if not a.no_oned:               # the 1D model of the case as built, for the overlay
         from foamsmc.oned import run
-        if not (a.dir / "case.yaml").is_file():
-            raise InputError("no case.yaml: not a case folder built by `foamsmc build-case`",
-                             file=str(a.dir))
-        oned = run(load_case(a.dir / "case.yaml"), progress=False)
+        oned = run(built_case(a.dir), progress=False)
     out = post_case(a.dir, oned=oned)
     print((out / "summary.txt").read_text().rstrip())
     extra = [f for f in ("orientation.png", "gap.csv", "gap.png", "bundles_top.png")

@@ -82,9 +82,8 @@ def differences(ref: dict, other: dict) -> dict[str, float]:
     return out
 
 
-def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str | Path = "results/compare",
-            case=None) -> str:
-    """Figure (compare.png) and table (compare.csv, and the text returned) of runs side by side."""
+def load_runs(runs: list[str | Path]) -> list[dict[str, np.ndarray]]:
+    """The frames of ``runs`` (see :func:`load_frame`), aligned for one figure and one table."""
     frames = [load_frame(r) for r in runs]
     # A run that never switched has no time of its own to align: it is drawn and differenced
     # from contact, against the first run's switch (all runs count time from contact).
@@ -92,22 +91,41 @@ def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str
     for fr in frames[1:]:
         if np.isnan(metrics(fr)["switch (s after contact)"]) and np.isfinite(ref_switch):
             fr["t_plot"] = fr["t"] - ref_switch
-    labels = labels or [Path(r).as_posix() for r in runs]
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    from foamsmc import plots
-    plots.save(plots.results_figure(list(zip(labels, frames)), case), outdir / "compare.png")
+    return frames
+
+
+def table(frames: list[dict], labels: list[str], case=None) -> tuple[list[str], list[dict]]:
+    """The columns and one row per run: its label, metrics and RMS differences against the
+    first run."""
     tool_length = case.geometry.tool_length * 1e3 if case is not None else None     # mm
     rows = []
     for lab, fr in zip(labels, frames):
         rows.append({"run": lab, **metrics(fr, tool_length), **(differences(frames[0], fr) if fr is not frames[0] else {})})
     keys = ["run"] + sorted({k for r in rows for k in r if k != "run"}, key=lambda k: (k.startswith("RMS"), k))
-    with (outdir / "compare.csv").open("w", newline="") as fh:      # labels may hold commas
+    return keys, rows
+
+
+def write_table(path: str | Path, keys: list[str], rows: list[dict]) -> None:
+    """The rows as CSV: numbers to 5 digits, text as it is, empty where missing or NaN."""
+    def cell(v):
+        return v if isinstance(v, str) else ("" if v is None or np.isnan(v) else f"{v:.5g}")
+    with Path(path).open("w", newline="") as fh:      # labels may hold commas
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(keys)
-        w.writerows([r["run"] if k == "run" else
-                     ("" if k not in r or np.isnan(r[k]) else f"{r[k]:.5g}") for k in keys]
-                    for r in rows)
+        w.writerows([cell(r.get(k)) for k in keys] for r in rows)
+
+
+def compare(runs: list[str | Path], labels: list[str] | None = None, outdir: str | Path = "results/compare",
+            case=None) -> str:
+    """Figure (compare.png) and table (compare.csv, and the text returned) of runs side by side."""
+    from foamsmc import plots
+    frames = load_runs(runs)
+    labels = labels or [Path(r).as_posix() for r in runs]
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    plots.save(plots.results_figure(list(zip(labels, frames)), case), outdir / "compare.png")
+    keys, rows = table(frames, labels, case)
+    write_table(outdir / "compare.csv", keys, rows)
     width = max(len(k) for k in keys)
     col = max([18, *(len(lab) for lab in labels)])       # whole labels: they name the runs
     text = [f"{'':{width}}  " + "  ".join(f"{lab:>{col}}" for lab in labels)]

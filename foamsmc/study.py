@@ -9,7 +9,6 @@ times, peak and final force, final A_xx, RMS differences against the first run).
 
 from __future__ import annotations
 
-import csv
 import itertools
 import re
 from dataclasses import dataclass
@@ -69,7 +68,6 @@ def variants(vary: list[str]) -> list[Variant]:
 def run_study(case_file: str | Path, vary: list[str], out: Path, solver: str = "oned",
               overrides: list[str] | None = None, progress=print) -> Path:
     """Run (or resume) the study into ``out``; returns study.csv's path."""
-    from foamsmc.compare import compare
     from foamsmc.config.case import load_case
 
     if solver not in ("oned", "foam"):
@@ -91,8 +89,7 @@ def run_study(case_file: str | Path, vary: list[str], out: Path, solver: str = "
             _run_oned(case, d)
         else:
             _run_foam(case, d)
-    compare(folders, [v.name for v in runs], out, cases[0])
-    return _table(out, runs)
+    return _table(out, runs, folders, cases[0])
 
 
 def _run_oned(case, d: Path) -> None:
@@ -112,18 +109,18 @@ def _run_foam(case, d: Path) -> None:
     post_case(d)
 
 
-def _table(out: Path, runs: list[Variant]) -> Path:
-    """study.csv: the varied values beside compare's columns; study.png its figure."""
-    with open(out / "compare.csv") as fh:
-        rows = list(csv.DictReader(fh))
-    keys = [k for k, _ in runs[0].overrides]
+def _table(out: Path, runs: list[Variant], folders: list[Path], case) -> Path:
+    """study.png, the runs in one figure, and study.csv, the varied values beside each run's
+    metrics (foamsmc.compare)."""
+    from foamsmc import compare, plots
+
+    names = [v.name for v in runs]
+    frames = compare.load_runs(folders)
+    plots.save(plots.results_figure(list(zip(names, frames)), case), out / "study.png")
+    keys, rows = compare.table(frames, names, case)
+    varied = [k for k, _ in runs[0].overrides]
+    for v, r in zip(runs, rows):
+        r.update(v.overrides)
     path = out / "study.csv"
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["run", *keys, *[k for k in rows[0] if k != "run"]])
-        for v, r in zip(runs, rows):
-            w.writerow([v.name, *[val for _, val in v.overrides],
-                        *[r[k] for k in r if k != "run"]])
-    (out / "compare.png").replace(out / "study.png")
-    (out / "compare.csv").unlink()
+    compare.write_table(path, keys[:1] + varied + keys[1:], rows)
     return path

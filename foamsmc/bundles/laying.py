@@ -127,11 +127,8 @@ def lay(bundles, height: float, thickness: float, sweeps: int = 3000,
         if bending > 0:
             z[mid] += 0.5 * bending * (z[mid - 1] - 2 * z[mid] + z[mid + 1])
         np.clip(z, lo, hi, out=z)
-    nodes = bundles.nodes.copy()
-    nodes[:, 2] = z
-    laid = dataclasses.replace(bundles, nodes=nodes)
-    w_all, full_all = closest(z)
+    w_all, full_all = closest(z)                   # also puts the final heights into x
     depth = full_all - np.abs(np.einsum("kp,kp->p", w_all, z[idx]))
-    return laid, Laying(len(i), int(np.sum(depth > 0)), float(max(depth.max(initial=0), 0)
-                                                                / thickness),
+    laid = dataclasses.replace(bundles, nodes=x)
+    return laid, Laying(len(i), int(np.sum(depth > 0)), float(depth.max(initial=0) / thickness),
                         done, float(laid.orientation_tensor()[2, 2]))

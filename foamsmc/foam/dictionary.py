@@ -1,7 +1,8 @@
-"""Reading a case's OpenFOAM dictionaries (controlDict, pressProperties, decomposeParDict):
-one place, through PyFoam's parser of the OpenFOAM format (``#sinclude``, lists, sub-dictionaries);
-a file that does not parse, a missing entry or one that is not what is expected is an
-InputError naming the file and the key."""
+"""Reading a case folder's own files in one place: the case it was built from (case.yaml) and
+its OpenFOAM dictionaries (controlDict, pressProperties, decomposeParDict), the latter through
+PyFoam's parser of the OpenFOAM format (``#sinclude``, lists, sub-dictionaries); a file that
+does not parse, a missing entry or one that is not what is expected is an InputError naming
+the file and the key."""
 
 from __future__ import annotations
 
@@ -9,6 +10,21 @@ from pathlib import Path
 
 from foamsmc.errors import InputError
 from foamsmc.tables import finite_number
+
+
+def built(case_dir: str | Path) -> Path:
+    """``case_dir`` if foamsmc build-case wrote it (it has case.yaml), else an InputError."""
+    d = Path(case_dir)
+    if not (d / "case.yaml").is_file():
+        raise InputError("not an smcFoam case folder of foamsmc build-case (no case.yaml)",
+                         file=str(d))
+    return d
+
+
+def built_case(case_dir: str | Path):
+    """The validated case ``case_dir`` was built from (its case.yaml)."""
+    from foamsmc.config.case import load_case
+    return load_case(built(case_dir) / "case.yaml")
 
 
 def read(path: str | Path):

@@ -27,8 +27,9 @@ from pathlib import Path
 
 import numpy as np
 
-from foamsmc.config.case import ORIENTATION_COLUMNS, ORIENTATION_COMPONENTS, load_case
+from foamsmc.config.case import ORIENTATION_COLUMNS, ORIENTATION_COMPONENTS
 from foamsmc.errors import InputError
+from foamsmc.foam import dictionary
 from foamsmc.foam.fields import read_cells
 
 FORMATS = {"vtu": ".vtu", "abaqus": ".inp"}
@@ -41,7 +42,7 @@ def read_orientation(case_dir: str | Path, time: str | None = None):
 
     cells = read_cells(case_dir, ("A", "alpha.smc"), time)
     alpha = np.clip(cells.fields["alpha.smc"], 0.0, 1.0)
-    phi = load_case(Path(case_dir) / "case.yaml").material.fibers.volume_fraction * alpha
+    phi = dictionary.built_case(case_dir).material.fibers.volume_fraction * alpha
     return meshio.Mesh(cells.points, [("hexahedron", cells.hexes)],
                        cell_data={"A": [cells.fields["A"]], "fiber_volume_fraction": [phi],
                                   "alpha.smc": [alpha]},
@@ -81,9 +82,7 @@ def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = N
             raise InputError("the Abaqus deck is written for 8-node hexahedra (C3D8R); this "
                              "mesh has " + ", ".join(sorted({c.type for c in target.cells}))
                              + ": export it as --format vtu", file=str(onto))
-    if not (Path(case_dir) / "case.yaml").is_file():
-        raise InputError("not an smcFoam case folder of foamsmc build-case (no case.yaml)",
-                         file=str(case_dir))
+    dictionary.built(case_dir)
     state = run_state(case_dir)
     if time is None:
         if state.decomposed_ahead:

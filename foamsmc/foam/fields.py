@@ -80,10 +80,9 @@ def read_cells(case_dir: str | Path, names, time: str | None = None) -> Cells:
     with all of them). symmTensors come back as (n, 3, 3)."""
     import pyvista as pv
 
-    d = Path(case_dir)
-    if not (d / "case.yaml").is_file():
-        raise InputError("not an smcFoam case folder of foamsmc build-case (no case.yaml)",
-                         file=str(d))
+    from foamsmc.foam.dictionary import built
+
+    d = built(case_dir)
     times = write_times(d, names)
     if not times:
         raise InputError(f"no mesh or no write time with the fields {', '.join(names)}: run "

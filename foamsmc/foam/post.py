@@ -18,9 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from foamsmc import history, units
-from foamsmc.errors import InputError
-from foamsmc.foam.pressdat import (REQUIRED, last_line_of_each_time,  # noqa: F401
-                                   read_press_dat, switch_time)
+from foamsmc.foam.pressdat import read_press_dat, switch_time
 
 
 #: Largest acceptable SMC mass through the vent, relative to the initial mass.
@@ -158,15 +156,12 @@ def post_case(case_dir: str | Path, oned=None) -> Path:
     orientation along the strip at the last write time.  Warns (VentLossWarning) if the
     SMC lost through the vent reaches :data:`MAX_VENT_LOSS` of the initial mass.
     """
-    from foamsmc.config.case import load_case
     from foamsmc.foam.build import edited_files
+    from foamsmc.foam.dictionary import built_case
     from foamsmc.foam.run import run_state
     from foamsmc.outputs import Outputs
     d = Path(case_dir)
-    if not (d / "case.yaml").is_file():
-        raise InputError("no case.yaml: not a case folder built by `foamsmc build-case`",
-                         file=str(d))
-    case = load_case(d / "case.yaml")
+    case = built_case(d)
     data = read_press_dat(d / "postProcessing" / "press.dat")
     notes = run_state(d).warnings()
     edited = edited_files(d, case)

@@ -406,7 +406,8 @@ def _run(d: Path, resume: bool, progress: bool) -> RunResult:
     control = d / "system" / "controlDict"
     end = dictionary.number(control, "endTime")
     after = dictionary.number(d / "constant" / "pressProperties", "endAfterSwitch")
-    start = times(d)[-1] if resume and times(d) else 0.0
+    written = times(d) if resume else []
+    start = written[-1] if written else 0.0
     bar = Progress(start, end, after, progress,
                    expected=expected_end(d, end, after) if progress else None)
     if resume:

@@ -109,8 +109,8 @@ def _sample_weights(kind: str) -> np.ndarray:
 def map_orientation(source, target: Target, method: str = "nearest",
                     length_unit: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A (n, 3, 3), the fiber volume fraction (n,) and the SMC fraction (n,) per element of
-    ``target`` (in the order of its cell blocks) from ``source``, a meshio.Mesh of read_orientation. ``length_unit``:
-    the target's unit in m. See the module docstring."""
+    ``target`` (in the order of its cell blocks) from ``source``, a meshio.Mesh of
+    read_orientation. ``length_unit``: the target's unit in m. See the module docstring."""
     from scipy.spatial import cKDTree
 
     if method not in METHODS:
@@ -157,9 +157,8 @@ def map_orientation(source, target: Target, method: str = "nearest",
 def _physical(A: np.ndarray) -> np.ndarray:
     """A symmetric, trace 1, eigenvalues >= 0: the round-off of a convex combination removed
     (a larger departure is an error of the mapping, not round-off)."""
-    A = 0.5 * (A + np.swapaxes(A, 1, 2))
-    w, V = np.linalg.eigh(A)
+    from foamsmc.orientation.jeffery import project_physical
+
+    w = np.linalg.eigvalsh(0.5 * (A + np.swapaxes(A, 1, 2)))
     assert w.min() > -1e-9 and np.abs(w.sum(axis=1) - 1).max() < 1e-9, "not a convex combination"
-    w = np.clip(w, 0, None)
-    w /= w.sum(axis=1, keepdims=True)
-    return np.einsum("nik,nk,njk->nij", V, w, V)
+    return project_physical(A)
