@@ -303,7 +303,10 @@ _foamsmc_of_env() {
     mkdir -p "$FOAM_USER_APPBIN" "$FOAM_USER_LIBBIN"
     # Own binaries first, then wmake; $src/bin (scripts: foamCleanTutorials,
     # RunFunctions users, ...) last so it never shadows /usr/bin.
-    case ":$PATH:" in *":$FOAM_USER_APPBIN:"*) ;; *) PATH="$FOAM_USER_APPBIN:$WM_DIR:$PATH:$src/bin" ;; esac
+    # Each on its own: a shell that sourced etc/bashrc has the first already.
+    case ":$PATH:" in *":$WM_DIR:"*) ;; *) PATH="$WM_DIR:$PATH" ;; esac
+    case ":$PATH:" in *":$FOAM_USER_APPBIN:"*) ;; *) PATH="$FOAM_USER_APPBIN:$PATH" ;; esac
+    case ":$PATH:" in *":$src/bin:"*) ;; *) PATH="$PATH:$src/bin" ;; esac
     export PATH
     case ":${LD_LIBRARY_PATH:-}:" in
         *":$FOAM_USER_LIBBIN:"*) ;;

@@ -135,6 +135,22 @@ def test_a_moved_case_says_what_it_needs_and_cleans_back_to_as_built(built, tmp_
     assert (d / "0" / "T").is_file() and not (d / "0" / "alpha.smc").exists()
 
 
+@pytest.mark.skipif(not (ROOT / "build" / "openfoam-src").is_dir(),
+                    reason="the OpenFOAM source tree of etc/openfoam.sh is not unpacked")
+def test_setup_openfoam_in_a_shell_that_sourced_bashrc_has_wmake():
+    """etc/bashrc puts smcFoam on PATH; setup_openfoam after it (what foamsmc run does
+    there) must still add wmake's folder: it used to skip both when the first was present,
+    and the solver's build check then failed (wmakeLnInclude: command not found)."""
+    import subprocess
+    bare = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root")}
+    cmd = ('source etc/bashrc && source etc/openfoam.sh && setup_openfoam >/dev/null '
+           '&& command -v wmakeLnInclude && command -v smcFoam')
+    r = subprocess.run(["bash", "-c", cmd], cwd=ROOT, env=bare, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split()[0].endswith("wmake/wmakeLnInclude")
+    assert r.stdout.split()[1] == str(ROOT / "build" / "bin" / "smcFoam")
+
+
 def test_case_copy_validates_back_to_the_same_case(case, built):
     assert load_case(built / "case.yaml").model_dump() == case.model_dump()
 
