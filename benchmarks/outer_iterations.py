@@ -41,7 +41,8 @@ def window_stop(F: np.ndarray, tol: float, window: int = 5) -> int | None:
 
 
 def one_step(run: Path, time: str, work: Path, iterations: int, stabilisation: float,
-             alpha_each_iteration: bool, env: dict) -> np.ndarray:
+             alpha_each_iteration: bool, env: dict, pimple: tuple = (),
+             orientation: tuple = ()) -> np.ndarray:
     """The force after each outer iteration of the step after ``time``."""
     if work.exists():
         shutil.rmtree(work)
@@ -57,6 +58,14 @@ def one_step(run: Path, time: str, work: Path, iterations: int, stabilisation: f
             rf"\1alphaOuterCorrectors {'yes' if alpha_each_iteration else 'no'};"),
            (work / "constant/orientationProperties", r"^stabilisationIsotropic\s+[^;]+;",
             f"stabilisationIsotropic {stabilisation:g};")]
+    for entry in pimple:
+        key, value = entry.split("=", 1)
+        sub.append((work / "system/fvSolution", rf"^(\s*)PIMPLE\s*\{{",
+                    rf"\g<0>\n\1    {key} {value};"))
+    for entry in orientation:
+        key, value = entry.split("=", 1)
+        sub.append((work / "constant/orientationProperties", r"^stabilisationIsotropic[^\n]*$",
+                    rf"\g<0>\n{key} {value};"))
     for path, pattern, value in sub:
         text = path.read_text()
         path.write_text(re.sub(pattern, value, text, count=1, flags=re.M))
@@ -73,6 +82,12 @@ def main() -> None:
     ap.add_argument("--iterations", type=int, default=300)
     ap.add_argument("--stabilisation", type=float, action="append",
                     help="stabilisationIsotropic values (default 0.1 and 0.01)")
+    ap.add_argument("--pimple", action="append", default=[], metavar="KEY=VALUE",
+                    help="an entry added to the PIMPLE dictionary (an experiment's switch)")
+    ap.add_argument("--orientation", action="append", default=[], metavar="KEY=VALUE",
+                    help="an entry added to constant/orientationProperties")
+    ap.add_argument("--alpha-once", action="store_true",
+                    help="also the variant with the phase fraction once per step")
     ap.add_argument("--tolerance", type=float, default=1e-3, help="the force test's")
     ap.add_argument("-o", "--out", type=Path, default=Path("out/outer_iterations"))
     a = ap.parse_args()
@@ -88,8 +103,9 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     for t in times:
         for c in stabs:
-            for each in (True, False):
-                F = one_step(a.run, t, a.out / "work", a.iterations, c, each, env)
+            for each in ((True, False) if a.alpha_once else (True,)):
+                F = one_step(a.run, t, a.out / "work", a.iterations, c, each, env, a.pimple,
+                             a.orientation)
                 if len(F) < a.iterations:
                     print(f"| {t} | {c:g} | {'every' if each else 'once'} | diverged after "
                           f"{len(F)} its | | |")
