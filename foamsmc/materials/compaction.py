@@ -86,16 +86,19 @@ class CompactionEOS:
         last = np.array([[0.0], [0.0], [end_slope], [p[-1]]])
         self._p = PPoly(np.hstack([first, c, last]), np.r_[x[0] - 1.0, x, x[-1] + 1.0])
         self._dp = self._p.derivative()
+        # plain arrays: scipy's PPoly.x and .c convert on every access
+        self._pieces = (np.asarray(self._p.x), np.asarray(self._p.c))
+        self._dpieces = (np.asarray(self._dp.x), np.asarray(self._dp.c))
         self.end_slope = end_slope
 
     def pressure_of_strain(self, E):
         """p(E) in Pa for Hencky strains E = ln(h/h0) = ln(rho0/rho)."""
-        p = _evaluate(self._p, -np.asarray(E, dtype=float))
+        p = _evaluate(*self._pieces, -np.asarray(E, dtype=float))
         return p if p.ndim else float(p)
 
     def dpressure_dstrain(self, E):
         """dp/dE in Pa (negative: compressing raises the pressure)."""
-        d = -self._dp(-np.asarray(E, dtype=float))
+        d = -_evaluate(*self._dpieces, -np.asarray(E, dtype=float))
         return d if d.ndim else float(d)
 
     def pressure(self, rho, rho0):
@@ -123,12 +126,13 @@ class CompactionEOS:
         return E if E.ndim else float(E)
 
 
-def _evaluate(pp: PPoly, x: np.ndarray) -> np.ndarray:
-    """``pp(x)`` without scipy's per-call checks (the 1D model evaluates the EOS thousands of
-    times on small arrays); beyond the breakpoints the end pieces extend."""
-    i = np.clip(np.searchsorted(pp.x, x, side="right") - 1, 0, pp.c.shape[1] - 1)
-    d = x - pp.x[i]
-    out = pp.c[0, i]
-    for k in range(1, pp.c.shape[0]):
-        out = out * d + pp.c[k, i]
+def _evaluate(breaks: np.ndarray, c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """A piecewise polynomial (scipy's PPoly layout: breakpoints, coefficients (k, m)) at x,
+    without scipy's per-call checks (the 1D model evaluates the EOS thousands of times on small
+    arrays); beyond the breakpoints the end pieces extend."""
+    i = np.searchsorted(breaks[1:-1], x, side="right")     # the piece, end pieces extended
+    d = x - breaks[i]
+    out = c[0, i]
+    for k in range(1, c.shape[0]):
+        out = out * d + c[k, i]
     return out

@@ -158,17 +158,18 @@ class Model:
             rho = s.rho * np.exp(-(Dxx + Dzz) * dt)
         else:
             dx = dx_old + (v[1:] - v[:-1]) * dt
-            with np.errstate(invalid="ignore", divide="ignore"):
-                Dxx = np.log(dx / dx_old) / dt
-            rho = mass / (h * dx)
+            # a Newton trial that inverts a cell (dx <= 0) is rejected by the caller; its
+            # fields are kept finite (without np.errstate, which costs more than the step's math)
+            dx_pos = np.maximum(dx, 1e-300)
+            Dxx = np.log(dx_pos / dx_old) / dt
+            rho = mass / (h * dx_pos)
         # equivalent shear rate sqrt(2 D':D') of D = diag(Dxx, 0, Dzz), written out for speed
         tr = (Dxx + Dzz) / 3.0
         gdot = np.sqrt(2.0 * ((Dxx - tr) ** 2 + tr ** 2 + (Dzz - tr) ** 2))
         eta = eta0 * shear_thinning(gdot, self.visc.shear_rate_0, self.visc.n)
         eta2 = self.eta2_ratio * eta
         Axx, Axxxx = s.A[:, 0], A4[:, 0]
-        with np.errstate(invalid="ignore"):  # a Newton trial may invert a cell: rejected by the caller
-            p = self.eos.pressure(rho, self.rho0)
+        p = self.eos.pressure(rho, self.rho0)
         # planar components of the viscosity tensor (model.md §1.4)
         V_xxxx = 4.0 / 3.0 * eta + eta2 * (Axxxx - Axx / 3.0)
         V_xxzz = -2.0 / 3.0 * eta
@@ -280,7 +281,9 @@ class Model:
             alpha = 1.0
             for _ in range(40):
                 vt = v[1:] - alpha * dv
-                if (np.all(dx_old + np.diff(vt, prepend=0.0) * dt > 0)
+                dvt = vt.copy()
+                dvt[1:] -= vt[:-1]                      # the cells' node-velocity differences
+                if (np.all(dx_old + dvt * dt > 0)
                         and abs(alpha * dh) <= 0.5 * abs(hdot) + V_SCALE):
                     break
                 alpha *= 0.5

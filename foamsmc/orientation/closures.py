@@ -221,16 +221,19 @@ def ibof_planar_xx(Axx, Ayy, Axy):
     tr = a + b
     II = 0.5 * (tr * tr - (a * a + b * b + 2.0 * c * c))
     C = _IBOF_PLANAR_BETAS
-    beta = np.broadcast_to(C[7], II.shape + (6,))
-    for k in range(6, -1, -1):                     # Horner, the six polynomials at once
-        beta = beta * II[..., None] + C[k]
-    b1, b2, b3, b4, b5, b6 = np.moveaxis(beta, -1, 0)
+    x = II[..., None]
+    beta = x * C[7] + C[6]
+    for k in range(5, -1, -1):                     # Horner, the six polynomials at once
+        beta *= x
+        beta += C[k]
+    b1, b2, b3, b4, b5, b6 = (beta[..., k] for k in range(6))
     s1, s2, s3 = a * a + c * c, b * b + c * c, c * tr
-    xxxx = b1 + b2 * a + b4 * s1 + b3 * a * a + b5 * a * s1 + b6 * s1 * s1
-    yyxx = b1 / 3 + (b2 * tr + b4 * (s1 + s2) + b3 * (2 * a * b + 4 * c * c)
-                     + b5 * (b * s1 + a * s2 + 4 * c * s3) + b6 * (2 * s1 * s2 + 4 * s3 * s3)) / 6
-    xyxx = 0.5 * (b2 * c + b4 * s3 + b5 * (c * s1 + a * s3)) + b3 * a * c + b6 * s1 * s3
-    return np.stack([xxxx, yyxx, xyxx], axis=-1)
+    out = np.empty(II.shape + (3,))
+    out[..., 0] = b1 + b2 * a + b4 * s1 + b3 * a * a + b5 * a * s1 + b6 * s1 * s1
+    out[..., 1] = b1 / 3 + (b2 * tr + b4 * (s1 + s2) + b3 * (2 * a * b + 4 * c * c)
+                            + b5 * (b * s1 + a * s2 + 4 * c * s3) + b6 * (2 * s1 * s2 + 4 * s3 * s3)) / 6
+    out[..., 2] = 0.5 * (b2 * c + b4 * s3 + b5 * (c * s1 + a * s3)) + b3 * a * c + b6 * s1 * s3
+    return out
 
 
 #: Registry of closures by (lower-case) name.
