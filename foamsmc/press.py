@@ -1,9 +1,11 @@
 """The virtual press controller (model.md §2).
 
-One implementation, whose parameters (the case's ``press`` section) smcFoam
-shares.  A controller states the closing speed of a time step as a constraint
-g(hdot, F) = 0 that the solver satisfies together with the flow, so that force
-control is implicit and time-step independent where the law allows it:
+The 1D model's implementation; smcFoam's is libsmc's pressController, built
+from the same ``press`` section and held to the same laws by
+tests/test_press_cpp.py (docs/press.md).  A controller states the closing
+speed of a time step as a constraint g(hdot, F) = 0 that the solver satisfies
+together with the flow, so that force control is implicit and time-step
+independent where the law allows it:
 
 - velocity mode (all controllers, until F reaches F_max): hdot = the profile's
   speed at the gap h, linearly interpolated between the (h_i, hdot_i) pairs;
