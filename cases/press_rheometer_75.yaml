@@ -42,6 +42,7 @@ numerics:
     cells_x: 160
     cells_z: 6
     max_delta_t: 5 ms
+    max_delta_t_filled: 25 ms  # the hold (the charge at rest): 50 ms left the sensors 3-5 bar off
     processors: 2
 
 output:

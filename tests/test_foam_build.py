@@ -92,6 +92,7 @@ def test_dictionaries_hold_the_case_in_si(case, built):
     assert ctl["application"] == "smcFoam" and ctl["endTime"] == case.output.max_time == 60
     assert (ctl["deltaT"], ctl["maxDeltaT"], ctl["writeInterval"], ctl["maxAlphaCo"]) == \
         pytest.approx((1e-4, 5e-3, 0.1, 0.5))   # max_delta_t 5 ms in the case
+    assert ctl["maxDeltaTFilled"] == pytest.approx(25e-3)   # the case's, for the hold
     assert ctl["maxCo"] == 5          # the flow Courant number is limited by the air at the vent
     assert str(ctl["adjustTimeStep"]) == "yes"
     assert parsed(built, "system/decomposeParDict")["numberOfSubdomains"] == 2   # the case's processors

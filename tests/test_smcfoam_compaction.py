@@ -140,9 +140,14 @@ def test_compacting_squeeze_against_the_exact_ode(tmp_path):
     """The strip compacts while it spreads (the 1D model's problem with plug flow exact):
     press force within 3.5 % of the ODE once started (after 2 ms: the run starts from the
     incompressible potential flow, 4 times the compacting force), SMC mass within 1e-4 (the
-    phase fraction in every outer iteration: once per step it drifts by 5.7e-4)."""
-    case, p = run(tmp_path / "squeeze", "material.friction.lambda=0 Pa s/m")
+    phase fraction in every outer iteration: once per step it drifts by 5.7e-4). Its front
+    never reaches the tool's end, so no step exceeds max_delta_t (max_delta_t_filled, set
+    larger, applies only once the tool is filled)."""
+    case, p = run(tmp_path / "squeeze", "material.friction.lambda=0 Pa s/m",
+                  "numerics.foam.max_delta_t_filled=20 ms")
     t = p["t"]
+    assert p["X"].max() < case.geometry.tool_length
+    assert np.diff(t).max() <= 1.01 * case.numerics.foam.max_delta_t    # (write-time rounding)
     exact = compacting_squeeze(case, t)
     started = t > 2e-3
     err = p["F"][started] / exact[started] - 1
@@ -284,14 +289,41 @@ def test_the_press_holds_its_force_on_a_full_mold(tmp_path):
           f"{sensors.min() / nominal - 1:+.1e} .. {sensors.max() / nominal - 1:+.1e} of F/(LW); "
           f"gap {dh * 1e9:.0f} nm from the 1D model's ({closing * 1e6:.0f} um closed); mass "
           f"{balance:.1e}, vent {loss:.1e}")
-    # ran through the hold (ts is press.dat's first step in force control, one after the
-    # switch's)
-    assert p["t"][-1] == pytest.approx(ts + 0.1, abs=1.01 * case.numerics.foam.max_delta_t)
+    # ran through the hold, to 0.1 s after the switch (the step before press.dat's first in
+    # force control)
+    assert p["t"][-1] == pytest.approx(p["t"][np.argmax(p["mode"] == "force") - 1] + 0.1,
+                                       rel=1e-9)
     assert hold["rms"] < 0.01 and hold["max"] < 0.03
     assert hold["hdot_sign_changes"] == 0 and abs(p["hdot"][-1]) < 0.01 * abs(p["hdot"][0])
     assert np.abs(sensors / nominal - 1).max() < 0.03
     assert dh < 0.01 * closing
     assert balance < 1e-4 and loss < 1e-3
+
+
+def test_the_hold_takes_the_steps_of_max_delta_t_filled(tmp_path):
+    """In the hold (force control, the tool filled) the steps grow to max_delta_t_filled, here
+    four times max_delta_t and beyond the control period (the constrained press decides every
+    step), and not before the switch; the run still ends 0.1 s after the switch and every
+    sensor reads F_max/(L W) within 2 %. (The force itself creeps to 1 % above F_max here: at
+    rest the compacted charge's force rises while the speed, never reversing, falls by about
+    half per step, so longer steps hold it less closely: 0.22 % at 2.5 ms. On the trials the
+    hold is held within 0.4 % RMS at 25 ms, docs/foam.md.)"""
+    f = "numerics.foam"
+    case, p = run(tmp_path / "hold", "geometry.stack_length=200 mm", "press.max_force=20 kN",
+                  "output.end_after_switch=0.1 s", "output.max_time=1 s",
+                  f"{f}.max_delta_t_filled=10 ms", "press.control_period=5 ms")
+    g, pr, num = case.geometry, case.press, case.numerics.foam
+    force = p["mode"] == "force"
+    t_switch = p["t"][np.argmax(force) - 1]
+    dt = np.diff(p["t"])
+    assert dt[~force[1:]].max() <= 1.01 * num.max_delta_t            # (write-time rounding)
+    # (the steps grow by at most 1.2 per step and share the time left to the end equally)
+    assert 0.75 * num.max_delta_t_filled < dt[force[1:]].max() <= 1.01 * num.max_delta_t_filled
+    assert dt[force[1:]].max() > 1.5 * pr.control_period
+    assert p["t"][-1] == pytest.approx(t_switch + 0.1, rel=1e-9)
+    nominal = pr.max_force / (g.tool_length * g.tool_width)
+    sensors = np.array([p[f"p_{n}"][-1] for n in g.sensors])
+    assert np.abs(sensors / nominal - 1).max() < 0.02
 
 
 def test_the_paper_pi_press_follows_the_oned_model(tmp_path):

@@ -173,6 +173,9 @@ class Foam(Strict):
     max_courant: float = pydantic.Field(default=0.5, gt=0, le=1)
     delta_t: Q("time", gt=0, plausible=(None, 1.0)) = 1e-4       # initial step
     max_delta_t: Q("time", gt=0, plausible=(None, 1.0)) = 1e-3
+    # the largest step once the paste's front has reached the tool's end (the hold: the charge
+    # at rest, its pressure relaxing); default max_delta_t
+    max_delta_t_filled: Optional[Q("time", gt=0, plausible=(None, 1.0))] = None
     outer_correctors: int = pydantic.Field(default=60, ge=1)  # PIMPLE cap per time step
     force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # F change over 5 its
     # the SMC compacts by the card's EOS (false: incompressible, the exact solutions' SMC)

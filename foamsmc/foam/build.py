@@ -408,6 +408,8 @@ def render(case: Case) -> dict[str, str]:
         "writeInterval": num(f.write_interval), "writeFormat": f.write_format,
         "maxCo": num(f.max_courant),
         "maxDeltaT": num(f.max_delta_t),
+        "maxDeltaTFilled": num(f.max_delta_t if f.max_delta_t_filled is None
+                               else f.max_delta_t_filled),
         "nOuter": str(f.outer_correctors), "forceTolerance": num(f.force_tolerance),
         "pRelaxation": num(f.pressure_relaxation),
         # compacting, the SMC's phase fraction in every outer iteration: once per step its

@@ -75,6 +75,12 @@ List<labelList> sensorFaces(press.sensorNames().size());
 // SMC mass that left through the vent (scaled to the tool width)
 scalar smcOut = 0;
 
+// Has the paste's front reached the tool's end (pressForce.H)? In force
+// control from then on (the hold) the time step may grow to controlDict's
+// maxDeltaTFilled (default maxDeltaT): the charge is at rest and its
+// pressure relaxes slowly
+bool filled = false;
+
 // The controller's state, smcOut and the mold speed at write times
 // (<time>/uniform), so that a run started from a written time continues
 // where it was
@@ -98,6 +104,7 @@ if (restart)
     press.restore(pressState);
     smcOut = pressState.get<scalar>("smcOut");
     hdot = pressState.get<scalar>("moldSpeed");     // the last step's
+    filled = pressState.lookupOrDefault("filled", false);
 }
 
 // postProcessing/press.dat: one line per time step; a restart appends (the

@@ -101,6 +101,7 @@
         }
         reduce(X, maxOp<scalar>());
     }
+    filled = filled || X >= mesh.bounds().max().x()*(1 - 1e-9);
 
     const word mode = press.mode();
 
@@ -133,6 +134,7 @@
     press.store(pressState);
     pressState.set("smcOut", smcOut);
     pressState.set("moldSpeed", hdot);
+    pressState.set("filled", filled);
 
     if (press.constrained())
     {

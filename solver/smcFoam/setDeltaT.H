@@ -1,7 +1,8 @@
 // Time step: the Courant limits of VoF/setDeltaT.H act on dtFree, the step
-// the solver would take without the press; the press then cuts it to land on
-// the switch, the control-period ends and the end of the run (without
-// Time's write-time adjustment, which may lengthen a step).
+// the solver would take without the press, up to maxDeltaT (maxDeltaTFilled
+// in the hold: switched and the tool filled); the press then cuts it to land on the switch,
+// the control-period ends and the end of the run (without Time's
+// write-time adjustment, which may lengthen a step).
 if (adjustTimeStep)
 {
     const scalar maxDeltaTFact =
@@ -11,7 +12,12 @@ if (adjustTimeStep)
     const scalar fact = maxDeltaTFact*runTime.deltaTValue()/dtFree;
     const scalar deltaTFact = min(min(fact, 1.0 + 0.1*fact), 1.2);
 
-    dtFree = min(deltaTFact*dtFree, maxDeltaT);
+    // the hold: force control with the tool filled
+    const scalar maxDeltaTNow =
+        filled && press.switched()
+      ? runTime.controlDict().lookupOrDefault<scalar>("maxDeltaTFilled", maxDeltaT)
+      : maxDeltaT;
+    dtFree = min(deltaTFact*dtFree, maxDeltaTNow);
 
     // write-time adjustment of dtFree by Time (adjustableRunTime)
     runTime.setDeltaT(dtFree);

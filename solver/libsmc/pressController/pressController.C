@@ -381,7 +381,8 @@ Foam::scalar Foam::pressController::limitDeltaT
         return dt;
     }
 
-    const scalar target = min(periodEnd_, tEnd());
+    // the constrained press decides every step: no period to land on
+    const scalar target = constrained() ? tEnd() : min(periodEnd_, tEnd());
     const scalar remaining = target - t;
 
     if (remaining <= tSmall())
