@@ -421,6 +421,13 @@ while t < min(end, switch + after) - 1e-9:
           f"F = {1e6 * t:g}, mode = {mode}", flush=True)
     with dat.open("a") as fh:
         fh.write(f"{t:g} {0.0045 - 1e-3 * t:g} -0.001 {1e6 * t:g} {mode} 1.8 {1e-6 * t:g} 1e5\n")
+    if os.environ.get("FAKE_FAIL") == "fpe" and t >= 0.3:
+        print("PIMPLE: iteration 7\nDILUPBiCGStab:  Solving for Ux, Initial residual = 0.5, "
+              "Final residual = 1e-13, No Iterations 60\n#0  Foam::error::printStack(Foam::"
+              "Ostream&) at ??:?\n#1  Foam::sigFpe::sigHandler(int) at ??:?\n#2  ? in "
+              "/lib/x86_64-linux-gnu/libc.so.6\n#3  Foam::GAMGSolver::solve(Foam::Field<double>&)"
+              " const at ??:?\nFloating point exception (core dumped)", flush=True)
+        sys.exit(136)
     if os.environ.get("FAKE_FAIL") and t >= 0.3:
         print("--> FOAM FATAL ERROR: fake failure at t = %g" % t, flush=True)
         sys.exit(1)
@@ -466,7 +473,18 @@ def test_run_follows_the_solver_resumes_and_reports_failures(tmp_path, monkeypat
         run_case(d, resume=True, progress=False)
     msg = str(e.value)
     assert "fakeSmcFoam failed" in msg and "FOAM FATAL ERROR: fake failure at t = 0.3" in msg
+    assert msg.splitlines()[0].endswith("fakeSmcFoam: fake failure at t = 0.3; last 30 lines "
+                                        f"of {d / 'log.fakeSmcFoam'}:")
     assert len(msg.splitlines()) <= 31
+
+    monkeypatch.setenv("FAKE_FAIL", "fpe")          # OpenFOAM's trap: the cause in words
+    with pytest.raises(FoamRunError) as e:
+        run_case(d, resume=True, progress=False)
+    first = str(e.value).splitlines()[0]
+    assert "fakeSmcFoam stopped on a floating-point exception" in first
+    for where in ("at t = 0.3 s", "outer iteration 7", "after solving for Ux (initial residual "
+                  "0.5)", "in Foam::GAMGSolver::solve", "max_delta_t"):
+        assert where in first, where
 
 
 # --------------------------------------------------------------------------- orientation file

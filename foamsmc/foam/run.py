@@ -32,6 +32,37 @@ _PRESS = re.compile(r"^Press:\s*(t\s*=.*?)\s*$")      # the per-step line, not t
 _FAILED = re.compile(r"^FAILED: (.*?)(?: \(log: (\S+)\))?\s*$")
 
 
+def solver_failure(log: str, app: str = "smcFoam") -> str | None:
+    """The cause of a solver stop in words, from its log: a floating-point exception (OpenFOAM's
+    sigFpe trap: a division by zero, an overflow or an invalid operation) with the time, the
+    outer iteration, the last equation solved and the routine it stopped in; an OpenFOAM fatal
+    error's message (smcFoam's own checks say there what diverged, where and what to try);
+    None if the log shows neither."""
+    if "sigFpe" in log or "Floating point exception" in log:
+        before = log[:log.find("sigFpe") if "sigFpe" in log else log.find("Floating point")]
+        t = re.findall(r"^Time = (\S+)", before, re.M)
+        it = re.findall(r"^PIMPLE: iteration (\d+)", before.rsplit("\nTime = ", 1)[-1], re.M)
+        solved = re.findall(r"Solving for (\w+), Initial residual = ([^,\s]+)", before)
+        frames = re.findall(r"^#\d+\s+(Foam::[\w:~<>]+)", log[len(before):], re.M)
+        inside = next((f for f in frames if "sigFpe" not in f and "error::" not in f), None)
+        where = [f"at t = {t[-1]} s" if t else "before the first time step"]
+        if it:
+            where.append(f"outer iteration {it[-1]}")
+        if solved:
+            where.append(f"after solving for {solved[-1][0]} (initial residual {solved[-1][1]})")
+        if inside:
+            where.append(f"in {inside}")
+        return (f"{app} stopped on a floating-point exception (a division by zero, an overflow "
+                "or an invalid operation: the solution diverged) " + ", ".join(where) + ". Try "
+                "a smaller numerics.foam.max_delta_t, or resume from the last write time with "
+                "foamsmc run DIR --resume after changing it")
+    m = re.search(r"--> FOAM FATAL (?:IO )?ERROR:?(.*?)(?:\n\s*From |\nFOAM exiting|\Z)",
+                  log, re.S)
+    if m and m.group(1).strip():
+        return f"{app}: " + " ".join(m.group(1).split())
+    return None
+
+
 @dataclasses.dataclass
 class RunResult:
     """What a run reached: the case folder, the last simulated time (s), the switch to
@@ -249,8 +280,11 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
         failed = [m for m in map(_FAILED.match, said) if m]
         if failed and failed[-1].group(2):
             what, name = failed[-1].group(1), failed[-1].group(2)
-            raise FoamRunError(f"{what} failed in {d} (exit code {proc.returncode}); last "
-                               f"{TAIL} lines of {d / name}:\n{tail(d / name)}")
+            cause = solver_failure((d / name).read_text(errors="replace"), app) \
+                if name == f"log.{app}" and (d / name).is_file() else None
+            raise FoamRunError(f"{what} failed in {d} (exit code {proc.returncode})"
+                               + (f": {cause}" if cause else "") + f"; last {TAIL} lines of "
+                               f"{d / name}:\n{tail(d / name)}")
         raise FoamRunError(f"./Allrun {' '.join(args)} failed in {d} (exit code "
                            f"{proc.returncode}):\n" + "\n".join(said[-TAIL:]))
 
