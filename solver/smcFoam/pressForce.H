@@ -135,6 +135,7 @@
     pressState.set("smcOut", smcOut);
     pressState.set("moldSpeed", hdot);
     pressState.set("filled", filled);
+    pressState.set("dtFree", dtFree);
 
     if (press.constrained())
     {

@@ -1,8 +1,8 @@
 // Time step: the Courant limits of VoF/setDeltaT.H act on dtFree, the step
 // the solver would take without the press, up to maxDeltaT (maxDeltaTFilled
 // in the hold: switched and the tool filled); the press then cuts it to land on the switch,
-// the control-period ends and the end of the run (without Time's
-// write-time adjustment, which may lengthen a step).
+// the control-period ends, the write times and the end of the run (without
+// Time's write-time adjustment, which may lengthen a step).
 if (adjustTimeStep)
 {
     const scalar maxDeltaTFact =
@@ -19,19 +19,32 @@ if (adjustTimeStep)
       : maxDeltaT;
     dtFree = min(deltaTFact*dtFree, maxDeltaTNow);
 
-    // write-time adjustment of dtFree by Time (adjustableRunTime)
-    runTime.setDeltaT(dtFree);
 }
-else
-{
-    runTime.setDeltaT(dtFree, false);
-}
+runTime.setDeltaT(dtFree, false);
 
 runTime.setDeltaT
 (
     press.limitDeltaT(runTime.value(), runTime.deltaTValue()),
     false
 );
+
+// Land on the write times, the multiples of writeInterval (writeControl
+// adjustable), by equal steps over the last two: not by Time's adjustment,
+// which counts write times from the start time, so that a run restarted from
+// a write time takes the uninterrupted run's steps
+if (adjustTimeStep && runTime.controlDict().get<word>("writeControl") == "adjustable")
+{
+    const scalar w = runTime.controlDict().get<scalar>("writeInterval");
+    const scalar t = runTime.value();
+    const scalar next = w*(std::floor(t/w*(1 + 1e-12) + 1e-9) + 1);
+    const scalar remaining = next - t;
+    const scalar dt = runTime.deltaTValue();
+    if (remaining > 1e-9*dt && remaining < 2*dt)
+    {
+        const scalar n = std::ceil(remaining/dt - 1e-9);
+        runTime.setDeltaT(remaining/n, false);
+    }
+}
 
 // Land on endTime: Time::run() ends a run within half a step of it, so a
 // run could stop short of its endTime (and a restart then drifts off the

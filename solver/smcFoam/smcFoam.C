@@ -127,8 +127,14 @@ int main(int argc, char *argv[])
     #include "CourantNo.H"
     #include "setInitialDeltaT.H"
 
-    // The step the solver would take without the press's cuts
+    // The step the solver would take without the press's cuts (a restart
+    // continues with the uninterrupted run's: the written deltaT is the last,
+    // cut step)
     scalar dtFree = runTime.deltaTValue();
+    if (restart)
+    {
+        dtFree = pressState.lookupOrDefault<scalar>("dtFree", dtFree);
+    }
 
     // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
