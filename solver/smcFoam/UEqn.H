@@ -29,12 +29,10 @@
     // terms; taken only when such terms follow, else it is the whole). The
     // implicit half of the fiber stress's both-sides diffusion, ~1e3 times
     // the paste's coefficients, already damps every outer iteration; relaxed
-    // on top of it (factor 0.7) the plug modes moved so little per iteration
-    // that the force test stopped far from convergence: the frictionless
-    // compacting strip with the card's fibers 12 % below its exact force
-    // (0.9 % after 200 iterations), the 75 % trial's sensors 22-54 bar RMS
-    // off the 1D model (P1-P7 8-11 bar with the fiber part unrelaxed). The
-    // incompressible SMC needs it relaxed (6.2 with fibers diverged).
+    // on top of it, the plug modes move so little per iteration that the
+    // force test stops far from convergence (docs/foam.md, Fiber orientation
+    // and fiber stress). The incompressible SMC relaxes the whole diagonal:
+    // with the fiber part unrelaxed its iterations diverge.
     const bool pasteOnly =
         !compaction.incompressible()
      && (orientation.fiberStress() || twoWayBundles);
@@ -47,16 +45,17 @@
     // Fiber stress, explicit (it is ~2500 times the paste's viscous stress).
     // Its isotropic part -eta2 (A:D)/3 I is left to the pressure: the SMC is
     // incompressible, so p here is p + eta2 (A:D)/3 of model.md §1.4 and
-    // the stress on the molds, -p I + tau + eta2 A4:D, is the same. (Lagging
-    // by one outer iteration, that part acts like an explicit pressure
-    // gradient of ~800 times the viscous stress, and the iterations diverged.)
+    // the stress on the molds, -p I + tau + eta2 A4:D, is the same. (In the
+    // momentum equation that part would lag by one outer iteration and act
+    // like an explicit pressure gradient far above the viscous stress: the
+    // iterations diverge.)
     // Stabilised by both-sides diffusion with the tensor diffusivity
     // etaS = stabilisation eta2 (A + stabilisationIsotropic I): the implicit
     // and explicit laplacians cancel once the outer iterations converge.
     // eta2 A stiffens each direction about as the fibers do (A_xx against
-    // A_xxxx for the momentum along x); a scalar etaS converges as slowly as
-    // 1 - eta/eta2 per iteration, eta2 A alone (nothing across the fibers)
-    // diverged. Measured on the tiny strip (docs/foam.md).
+    // A_xxxx for the momentum along x); a scalar etaS converges only as
+    // 1 - eta/eta2 per iteration, and eta2 A alone, with nothing across the
+    // fibers, diverges (docs/foam.md, Fiber orientation and fiber stress).
     if (orientation.fiberStress())
     {
         const volScalarField smc(min(max(alpha1, scalar(0)), scalar(1)));
@@ -78,10 +77,10 @@
     // stabilisation along the gap (both-sides diffusion, zero when
     // converged) couples a cell with its neighbours as strongly as it adds
     // to the diagonal, for every velocity component: pEqn.H's SIMPLEC counts
-    // it with the coupling across the gap. Else the pressure saw the cells
-    // as far stiffer than they are, and the outer iterations of the 75 %
-    // trial diverged by a vertical mode (U_z across the gap, p linear in z)
-    // that only the paste resists.
+    // it with the coupling across the gap. Else the pressure sees the cells
+    // as far stiffer than they are and over-corrects a vertical mode (U_z
+    // across the gap, p linear in z) that only the paste resists: the outer
+    // iterations diverge by it.
     scalarField bundleCoupling;
     if (twoWayBundles)
     {
@@ -97,7 +96,7 @@
     // the same times the current U to the source): at the molds' slip faces
     // the wall-normal coefficient ~eta/(delta/2) then pins the tangential
     // velocity of the wall cells to its last value, even at factor 1. Across
-    // the thin gap that froze the plug modes, which carry the flow front and
+    // the thin gap that freezes the plug modes, which carry the flow front and
     // the compaction. gap: the cell diagonal without the across-gap
     // coefficients (which do not resist the plug modes), times 1/f - 1, with
     // the fvSolution factor only where the SMC is stiff over a step:

@@ -3,7 +3,7 @@
 // A charge at rest (U = 0 in 0/U) that the mold starts to squeeze at hdot
 // would see an impulsive start (an inertial pressure ~ rho u X/deltaT in the
 // first step) and, for a creeping flow, a badly conditioned first
-// pressure-velocity iteration (it diverged on 16 cells through the gap). The
+// pressure-velocity iteration, which can diverge on a fine gap mesh. The
 // frictionless squeeze of a plug, u = -hdot x/h, w = hdot z/h, is itself a
 // potential flow, so the potential flow of the mold motion (CorrectPhi of
 // the boundary fluxes, as potentialFoam) is a close initial field.

@@ -7,9 +7,9 @@ hStart = h;
 
     // A new closing speed (the controller's): the creeping flow and its
     // pressure scale with the speed, so the outer iterations start from the
-    // last flow scaled rather than from one that no longer fits the molds.
-    // (With the fiber stress the first iteration's force was then 100 times
-    // off, and 60 iterations did not recover it.) PIMPLE entry
+    // last flow scaled rather than from one that no longer fits the molds
+    // (with the fiber stress, the force of an unscaled start is far off and
+    // the step's outer iterations do not recover it). PIMPLE entry
     // scaleFlowWithSpeed, default yes.
     if
     (

@@ -18,8 +18,8 @@ Description
     outer iterations, and the initial residuals are a poor measure of that
     (they are small in the first iteration of a step and jump in the
     second); the force is the quantity the press controller acts on. The
-    force converges as a slowly damped oscillation (period ~20 outer
-    iterations on the 2D strip): a test on the last change alone stops at
+    force converges as a slowly damped oscillation (a period of about 20
+    outer iterations, docs/foam.md): a test on the last change alone stops at
     its turning points, where the change passes through zero while the
     force is still off by the amplitude. Over a window of W iterations
     near a turning point the change reaches about 2 pi W/(4 P) of the

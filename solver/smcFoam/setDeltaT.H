@@ -60,7 +60,7 @@ if (adjustTimeStep && runTime.controlDict().get<word>("writeControl") == "adjust
 
     // The step that ends the run is written whatever the write interval:
     // a run that stops at endTime keeps its last state (a restart and post
-    // need it; reconstructPar found no time to reconstruct)
+    // need it, and reconstructPar needs a time to reconstruct)
     if (remaining < 1.5*runTime.deltaTValue())
     {
         runTime.writeOnce();

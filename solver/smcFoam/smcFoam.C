@@ -57,9 +57,9 @@ int main(int argc, char *argv[])
 {
     #ifdef __GLIBC__
     // Fields of the bundles' nodes (MB each) are made and dropped several
-    // times a step; glibc gave such blocks back to the kernel and faulted
-    // them in again (2.2 million page faults in 300 steps of the 25 %
-    // trial, a sixth of its wall time). Freed memory stays in the heap.
+    // times a step; by default glibc gives such blocks back to the kernel
+    // and faults them in again at the next use (docs/bundles.md, Cost).
+    // Freed memory stays in the heap.
     mallopt(M_MMAP_THRESHOLD, 1 << 30);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     #endif
@@ -180,11 +180,10 @@ int main(int argc, char *argv[])
         while (pimple.loop())
         {
             // alphaOuterCorrectors no: the phase fraction once per time step,
-            // advected by the flux of the last step: 25 % fewer seconds per
-            // step, the same force to 1e-5 on the 2D strip (the outer
-            // iterations converge as slowly with either). Conservative all
-            // the same: that flux is divergence free (correctPhi after the
-            // mold motion).
+            // advected by the flux of the last step: cheaper, and for the
+            // incompressible SMC the same force (docs/foam.md, Outer
+            // iterations). Conservative all the same: that flux is
+            // divergence free (correctPhi after the mold motion).
             if (pimple.firstIter() || alphaOuterCorrectors)
             {
                 #include "alphaControls.H"

@@ -8,11 +8,11 @@
 // EOS's value where the SMC has room (the flow front) and takes up, where a
 // cell is full, the mismatch the pressure equation leaves between rho1(p)
 // and continuity when its outer iterations stop (a relaxed pressure, the
-// force tolerance): without it that mismatch accumulated to -0.36 % of the
-// SMC's mass over the 75 % trial. The next pressure equation starts from
-// this rho1 (its old-time value) and sets rho1(p) again; sums over the cells
-// telescope, so the mass changes by what leaves through the vent
-// (pressForce.H) to round-off.
+// force tolerance), which would otherwise add up over the steps to a drift
+// of the SMC's mass (docs/foam.md, Compaction). The next pressure equation
+// starts from this rho1 (its old-time value) and sets rho1(p) again; sums
+// over the cells telescope, so the mass changes by what leaves through the
+// vent (pressForce.H) to round-off.
 //
 // A cell the phase fraction left full stays full: sharing its mass as
 // alpha1 < 1 would put incompressible air inside the charge.

@@ -10,10 +10,10 @@
     muSmc = rho10*mixture.nuModel1().nu();
 
     // Viscosity on the boundary faces: by default that of the wall cell
-    // (wallViscosity cell), not the one of the face temperature. With a hot
-    // mold the face temperature (moldHeatFlux: up to 50 K above the first
-    // cell) gives a face viscosity ~30x below the cell's, a skin thinner
-    // than the cell, and the outer iterations diverged on it. The same mu
+    // (wallViscosity cell), not the one of the face temperature. At a hot
+    // mold the face temperature (moldHeatFlux) lies well above the first
+    // cell's, and its viscosity, far below the cell's, makes a skin thinner
+    // than the cell, on which the outer iterations diverge. The same mu
     // enters fvm::laplacian(mu, U), powerLawSlip (eta/delta) and the press
     // force. wallViscosity face keeps the face values.
     if (wallViscosityFromCell)

@@ -392,7 +392,7 @@ Foam::tmp<Foam::vectorField> Foam::bundleCloud::sample
 
     // The fits at the centres nearest to some rank's points, not made yet
     // (most centres of a charge far from filling have no SMC in reach:
-    // their fits searched ever wider, for no point)
+    // their fits would search ever wider, for no point)
     boolList need(fits.fitted);
     need = false;
     for (const label m : nearest)
@@ -759,8 +759,8 @@ Foam::scalar Foam::bundleCloud::project
     // s_k = x_{k+1} - x_k) the linearised constraints |s_k|^2 = l_k^2 are
     // tridiagonal, 8 |s_k|^2 lambda_k - 4 s_k.s_{k-1} lambda_{k-1}
     // - 4 s_k.s_{k+1} lambda_{k+1} = l_k^2 - |s_k|^2 (Thomas algorithm).
-    // Quadratic convergence: 2-3 iterations where Gauss-Seidel over the
-    // links (SHAKE) needed ~100 sweeps for a ten-link chain.
+    // Quadratic convergence, where Gauss-Seidel over the links (SHAKE)
+    // converges slowly on a long chain.
     scalar err = 0;
     DynamicList<vector> s;
     DynamicList<scalar> lambda, cp, dp;
@@ -1155,17 +1155,17 @@ Foam::tmp<Foam::fvVectorMatrix> Foam::bundleCloud::reaction
 
     // The drag was that of the flow the bundles moved through; what the
     // flow changes since then changes the bundles' tension with it, as a
-    // rigid rod's would (the implicit -K (U - U^n) that stood for it held
-    // the matrix to its last velocity: the tiny strip's full population
-    // pushed with less force than the matrix alone). Stabilised like the
-    // orientation tensor's fiber stress by both-sides diffusion, here
-    // diagonal: only the face-normal part of a laplacian is implicit, so
-    // each direction takes the Gershgorin bound of sum w eta cPar l L^2/12
-    // |p p| (which bounds B), times 1 + stabilisationIsotropic. Planar
-    // bundles so leave the shear across the gap alone, which they do not
-    // resist (a scalar 0.1 tr(S) there held the outer iterations at their
-    // cap); tilted ones resist it as much as they couple it (without,
-    // the 75 % trial diverged at 0.2 s).
+    // rigid rod's would (an implicit -K (U - U^n) in its place would hold
+    // the matrix to its last velocity, a rigid translation included, which
+    // the bundles follow). Stabilised like the orientation tensor's fiber
+    // stress by both-sides diffusion, here diagonal: only the face-normal
+    // part of a laplacian is implicit, so each direction takes the
+    // Gershgorin bound of sum w eta cPar l L^2/12 |p p| (which bounds B),
+    // times 1 + stabilisationIsotropic. Planar bundles so leave the shear
+    // across the gap alone, which they do not resist (an isotropic
+    // diffusion there slows the outer iterations to their cap); tilted ones
+    // resist it as much as they couple it (without that, the outer
+    // iterations diverge by U_z).
     volSymmTensorField dSigma(stress(gradU));
     dSigma.primitiveFieldRef() -= stress0_;
     dSigma.correctBoundaryConditions();

@@ -419,7 +419,7 @@ public:
         //  ((gradU)_ij = dU_j/dx_i): B:D with the bundles' own fourth
         //  moment B (isotropic part included: the drag has it, and the
         //  compacting SMC's pressure does not take it up; without it the
-        //  tiny strip's force oscillated from step to step)
+        //  force oscillates from step to step)
         tmp<volSymmTensorField> stress(const volTensorField& gradU) const;
 
         //- Momentum source of the bundles on the matrix for the coming

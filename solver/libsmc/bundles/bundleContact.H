@@ -66,8 +66,8 @@ Description
     and interpenetrates) are tolerated but never deepen: a pair's allowance
     is the least overlap it has had, so the contact forbids any increase
     and an overlap the flow opens never closes again. Removing them at the
-    start instead would move the nodes by up to a millimetre, and removing
-    them during the run would inject their forces into the matrix.
+    start instead would move the nodes far from the stack as built, and
+    removing them during the run would inject their forces into the matrix.
 
 SourceFiles
     bundleContact.C

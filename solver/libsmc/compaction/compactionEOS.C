@@ -170,9 +170,9 @@ void Foam::compactionEOS::correct
     // psi is the pressure equation's linearisation: in the no-tension
     // branch (p <= 0, tensionModulus 0, where the EOS itself has psi = 0)
     // that of the first segment, so that the iterations see the kink at
-    // p = 0 from both sides (with psi = 0 there the SMC went into tension:
-    // -0.36 bar on a squeeze that needs +0.32 bar). At convergence rho is
-    // the EOS's on either side.
+    // p = 0 from both sides (with psi = 0 there they drive the SMC into
+    // tension where a squeeze needs a small positive pressure). At
+    // convergence rho is the EOS's on either side.
     const scalar pKink =
         tensionModulus_ > 0 || incompressible_ ? -GREAT : 0.5*p_[1];
     forAll(p, celli)

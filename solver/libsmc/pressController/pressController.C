@@ -485,8 +485,8 @@ void Foam::pressController::update
     else if (constrained())
     {
         // the next step starts from this step's speed corrected by its
-        // miss (the step's slope; extrapolating the speeds amplified their
-        // noise into an oscillation of period two steps)
+        // miss (the step's slope; an extrapolation of the last speeds would
+        // amplify their noise into an oscillation from step to step)
         accept(hdotStep, F, dt);
         hdot_ = limitTrial(hdotStep, hdotStep - (F - maxForce_)/slope(F, hdotStep));
         if (t >= periodEnd_ - tSmall())
@@ -519,11 +519,11 @@ Foam::scalar Foam::pressController::slope
 {
     // The measured dF/dhdot of a step, within 0.1 to 1 times F/hdot: a
     // compacting charge's step answers its speed mostly through the
-    // compaction and the power-law friction of the step, 0.1-0.3 F/hdot on
-    // the trials (F/hdot, viscous force ~ hdot, until measured). A secant
+    // compaction and the power-law friction of the step, a fraction of
+    // F/hdot (until measured: F/hdot, viscous force ~ hdot). A secant
     // through two forces of unconverged outer iterations can come out far
-    // smaller: with a floor of 1e-2 F/hdot a 1.2 % miss halved the speed and
-    // the step ended 11 % below maxForce (75 % trial)
+    // smaller, and a small miss would then change the speed so much that
+    // the step ends far from maxForce (docs/press.md)
     const scalar h = mag(hdot) > VSMALL ? hdot : -max(hdotFloor(), VSMALL);
     const scalar Sp = F/h;
     if (stepSensitivity_*Sp <= 0)
@@ -610,8 +610,8 @@ Foam::scalar Foam::pressController::constrain
 
     // Once bracketed, stay inside: the force of a trial is only as converged
     // as its outer iterations, and a secant through two noisy forces close
-    // together extrapolated far out (the 25 % trial diverged after a factor-2
-    // jump away from a bracket 17 % wide); regula falsi in the bracket
+    // together extrapolates far out, where the outer iterations may diverge
+    // (docs/press.md); regula falsi in the bracket
     if (haveLo_ && haveHi_)
     {
         const scalar a = min(hdotLo_, hdotHi_), b = max(hdotLo_, hdotHi_);

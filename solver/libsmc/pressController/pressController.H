@@ -51,12 +51,12 @@ Description
       charge scales with the speed), then a secant (Broyden) update after
       every period from the miss of its prediction, when the speed changed
       by 1 % or more; G keeps the sign of F/hdot, within 1e-3 to 5 times its
-      size. The proportional model overestimates the sensitivity of a charge
-      whose force is compaction pressure and power-law friction ~40 times
-      over (isothermal 75 % trial at 50 degC: F overshot maxForce by 8 %,
-      then fell 19 % below it); it suits a charge whose force is the fiber
-      stress, where the secant model, chasing the noise of F and the
-      negative stiffness of a shear-thinning charge, runs away (docs/press.md).
+      size. The proportional model overestimates by far the sensitivity of
+      a charge whose force is compaction pressure and power-law friction
+      (the force then overshoots maxForce and falls below it); it suits a
+      charge whose force is the fiber stress, where the secant model,
+      chasing the noise of F and the negative stiffness of a shear-thinning
+      charge, runs away (docs/press.md).
     - pi: press.py's continuous PI on e = (maxForce - F)/maxForce,
       hdot = hdot_m (I + T_c e/T_i + K_p e), I = 1 at the switch and
       I += dt e/T_i over each accepted time step. press.py applies it

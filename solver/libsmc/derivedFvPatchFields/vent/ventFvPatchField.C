@@ -179,9 +179,9 @@ void Foam::ventFvPatchField<Type>::updateCoeffs()
     // closure of each face: 0 open (air), 1 shut (paste), from the larger
     // SMC fraction of the face and of its cell: the face value of alpha's
     // inletOutlet follows the sign of the flux, and with the paste at a
-    // shut vent (flux ~ 0) it flipped between the cell's and the inlet's
-    // from one outer iteration to the next (a full mold's hold: a cycle of
-    // period two that never converged)
+    // shut vent (flux ~ 0) it would flip between the cell's and the inlet's
+    // from one outer iteration to the next (in a full mold's hold: a cycle
+    // of period two that never converges)
     const fvPatchScalarField& alphaPatch =
         this->patch().template
             lookupPatchField<volScalarField, scalar>(alphaName_);

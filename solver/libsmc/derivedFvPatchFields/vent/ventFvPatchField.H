@@ -41,8 +41,8 @@ Description
     (the air's only, in and out: no paste leaves), alpha_f is the cell's, and
     alphaClosed (default 0.5) shuts a face once its cell is half paste: air
     left under the top mold while the paste reached the vent's lower cells
-    escapes (closing at 0.05 of a smeared front trapped it in the 25 % trial,
-    whose front then never reached the tool's end).
+    escapes (a face shut by the smeared front's traces of paste traps it,
+    and the front never reaches the tool's end).
     The pair keeps the SMC in the mold once it fills it (the real vents of
     a mold are too narrow for the paste): with incompressible SMC the press
     force then rises to its maximum and the controller stops the mold.

@@ -17,7 +17,7 @@ Description
     the deviator D' = D - tr(D)/3 I (deviatoricStrainRate), in the cells and
     on the boundary faces. OpenFOAM's strainRate() = sqrt(2 D:D) also counts
     the compaction rate tr(D) of a compressible SMC: sqrt(1.5) times sr in
-    pure compaction, eta 8-12 % low at the trials' rates.
+    pure compaction, which would put eta too low.
 
     T is looked up from the registry by the name TName (default T); the model
     fails with a clear message if that field is absent (it is never replaced
