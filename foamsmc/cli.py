@@ -166,10 +166,18 @@ def cmd_study(a) -> None:
 # ---------------------------------------------------------------- OpenFOAM case
 def cmd_build_case(a) -> None:
     from foamsmc.config.case import load_case
-    from foamsmc.foam.build import Mesh, build_case
+    from foamsmc.foam.build import LAYING_FILE, Mesh, build_case
     case = load_case(a.case, a.overrides)        # everything validated before anything is written
     outdir = a.output or Path("results") / case.name / "foam"
+    if case.bundles is not None:
+        t = case.material.fibers.bundle_thickness
+        print("bundles: drawn, " + (f"then laid {units.to(t, 'mm'):g} mm apart (under a minute "
+              "for the 600 mm charge's strip)" if t is not None else "not laid (the card has no "
+              "fibers.bundle_thickness)"), flush=True)
     build_case(case, outdir, overwrite=a.overwrite)
+    laying = Path(outdir) / LAYING_FILE
+    if laying.is_file():
+        print(laying.read_text().rstrip())
     f, mesh = case.numerics.foam, Mesh.from_case(case)
     print(f"smcFoam case of {case.name} in {outdir}: {f.dimension}, {mesh.n_cells} cells "
           f"({f.cells_x} x {mesh.ny} x {f.cells_z}), strip {units.to(f.strip_width, 'mm'):g} mm "

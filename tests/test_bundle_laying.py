@@ -2,14 +2,24 @@
 no two segments of different bundles closer than the bundle thickness t by more than 1 % of it,
 checked by a distance computed here independently of the laying's; the plan view, the planar
 orientation, the fiber volume fraction, the sheets and the stack height kept; the drawn order at
-every crossing kept."""
+every crossing kept; build-case lays the population when the card has
+fibers.bundle_thickness; bad thicknesses refused."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from foamsmc.bundles import Bundles, generate
 from foamsmc.bundles.laying import lay
+from foamsmc.cli import main
+from foamsmc.config.case import load_case
+from foamsmc.config.material import CARDS, load_material
+from foamsmc.errors import InputError
 
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "cases" / "press_rheometer_75.yaml"
 CARD = dict(bundle_length=25e-3, segment_length=2.5e-3, area=0.03e-6, volume_fraction=0.23)
 T, H = 0.05e-3, 4.5e-3                     # the tape's thickness, the stack's height (m)
 
@@ -172,3 +182,81 @@ def test_crossings_by_hand():
     assert laid.nodes[7, 2] == pytest.approx(1.5 * T, rel=0.01)
     with pytest.raises(ValueError, match="below the stack height"):
         lay(floor, H, H)
+
+
+def _case_with_card(tmp_path, thickness):
+    """The 75 % case with a copy of the card holding fibers.bundle_thickness."""
+    card = yaml.safe_load((CARDS / "UPPH-GF-SMC.yaml").read_text())
+    card["fibers"]["bundle_thickness"] = thickness
+    (tmp_path / "card.yaml").write_text(yaml.safe_dump(card, sort_keys=False))
+    case = yaml.safe_load(CASE.read_text())
+    case["material"] = "card.yaml"
+    path = tmp_path / "case.yaml"
+    path.write_text(yaml.safe_dump(case, sort_keys=False))
+    return path
+
+
+@pytest.mark.parametrize("value, expect", [
+    ("0 mm", "greater than 0"), ("-0.05 mm", "greater than 0"), ("0.05", "unit is missing"),
+    ("0.05 kg", "expected a length"), ("4.5 mm", "below the stack height"),
+    ("5 mm", "below the stack height"), ("2 cm", "not a plausible value")])
+def test_bad_bundle_thickness_is_refused(tmp_path, capsys, value, expect):
+    """In the card or by --set: the file, the key (and the card's line) and what was expected;
+    build-case writes nothing."""
+    path = _case_with_card(tmp_path, value)
+    with pytest.raises(InputError) as e:
+        load_case(path)
+    msg = str(e.value)
+    assert msg.startswith(str(path)) and "key 'material.fibers.bundle_thickness'" in msg, msg
+    assert expect in msg and "card.yaml, line" in msg, msg
+    with pytest.raises(InputError, match=f"key 'material.fibers.bundle_thickness' \\(from --set"):
+        load_case(CASE, [f"material.fibers.bundle_thickness={value}"])
+    assert main(["build-case", str(path), "-o", str(tmp_path / "out"), "--set",
+                 "bundles.seed=1"]) == 2
+    assert expect in capsys.readouterr().err and not (tmp_path / "out").exists()
+    if expect != "below the stack height":             # the card alone knows no stack
+        card = tmp_path / "card.yaml"
+        with pytest.raises(InputError, match=f"{card}: key 'fibers.bundle_thickness'"):
+            load_material(card)
+
+
+def test_the_card_reads_the_thickness_in_si():
+    assert load_material().fibers.bundle_thickness is None          # the paper gives none
+    m = load_material(overrides=["fibers.bundle_thickness=50 um"])
+    assert m.fibers.bundle_thickness == pytest.approx(5e-5, rel=1e-12)
+
+
+def test_build_case_lays_the_bundles(tmp_path, capsys):
+    """With the card's bundle thickness build-case writes the laid population (the drawn plan
+    view, no two segments closer than 0.99 t by the independent distance, where the drawn one
+    has hundreds) and constant/bundles_laying.txt, whose figures it also prints; without it the
+    population as drawn and no such file."""
+    sets = ["bundles.seed=2", "bundles.sheets=4", "geometry.stack_length=20 mm",
+            "numerics.foam.strip_width=10 mm", "numerics.foam.cells_x=16",
+            "numerics.foam.cells_z=4"]
+    args = [a for s in sets for a in ("--set", s)]
+    out = tmp_path / "laid"
+    assert main(["build-case", str(_case_with_card(tmp_path, "0.05 mm")), "-o", str(out),
+                 *args]) == 0
+    printed = capsys.readouterr().out
+    rows = np.loadtxt(out / "constant" / "bundles.csv", delimiter=",", skiprows=1)
+    drawn = generate(0.02, 0.01, H, **CARD, sheets=4, seed=2)
+    assert rows[:, 2:4] == pytest.approx(drawn.nodes[:, :2], abs=1e-10)      # 10 digits
+    laid = Bundles(rows[:, 2:5], drawn.start, drawn.sheet, drawn.tagged, drawn.area)
+    assert np.sum(closest_of_different_bundles(drawn) < 0.99 * T) > 300
+    assert closest_of_different_bundles(laid).min() >= 0.99 * T
+    assert load_case(out / "case.yaml").material.fibers.bundle_thickness == pytest.approx(T)
+    text = (out / "constant" / "bundles_laying.txt").read_text()
+    assert "no pair deeper than 1% of t" in text and text.rstrip() in printed
+    values = {line[:24].strip(): line[24:].split() for line in text.splitlines()}
+    assert values["overlapping pairs"][1] == "0"
+    fraction = [float(v) for v in values["fiber volume fraction"]]
+    assert fraction[0] == pytest.approx(drawn.fiber_volume() / (0.02 * 0.01 * H), abs=1e-5)
+    assert 0 <= fraction[1] - fraction[0] < 1e-3 * fraction[0] + 1e-5
+    assert float(values["A_zz"][0]) == 0 and 0 < float(values["A_zz"][1]) < 2e-3
+    plain = tmp_path / "drawn"
+    assert main(["build-case", str(CASE), "-o", str(plain), *args]) == 0
+    assert "not laid (the card has no fibers.bundle_thickness)" in capsys.readouterr().out
+    rows = np.loadtxt(plain / "constant" / "bundles.csv", delimiter=",", skiprows=1)
+    assert rows[:, 2:5] == pytest.approx(drawn.nodes, abs=1e-10)
+    assert not (plain / "constant" / "bundles_laying.txt").exists()

@@ -18,7 +18,7 @@ import pydantic
 from foamsmc import units
 from foamsmc.config.material import Material, card_path
 from foamsmc.config.quantity import Q, Strict
-from foamsmc.config.yamlio import Document
+from foamsmc.config.yamlio import Document, KeyValueError
 from foamsmc.errors import InputError
 
 
@@ -296,6 +296,12 @@ class Case(Strict):
         if self.press.profile[0][0] < h0:
             raise ValueError(f"press.profile starts at a gap of {self.press.profile[0][0] * 1e3:g} "
                              f"mm, below the stack height {h0 * 1e3:g} mm: the mold must start open")
+        t = self.material.fibers.bundle_thickness
+        if t is not None and t >= h0:
+            raise KeyValueError("material.fibers.bundle_thickness",
+                                f"a bundle {t * 1e3:g} mm thick does not fit in the stack "
+                                f"({h0 * 1e3:g} mm high): expected a thickness below the stack "
+                                "height")
         if self.bundles is not None:
             n = self.material.fibers.length / self.bundles.segment_length
             if abs(n - round(n)) > 1e-6 or round(n) < 1:
@@ -321,6 +327,7 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
         card = card_path(base / p if (base / p).exists() else material)
         card_doc = Document.read(card)
         doc.data["material"] = card_doc.data
+        doc.spliced[("material",)] = card_doc
         card_dir = card.parent
     doc = doc.override(overrides)
     fibers = doc.data.get("fibers")

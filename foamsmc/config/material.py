@@ -10,7 +10,7 @@ from __future__ import annotations
 import functools
 import math
 from pathlib import Path
-from typing import Literal
+from typing import Literal, Optional
 
 import numpy as np
 import pydantic
@@ -138,6 +138,9 @@ class Fibers(Strict):
     volume_fraction: float = pydantic.Field(gt=0, lt=1)
     length: Q("length", gt=0, plausible=(None, 1.0))
     bundle_area: Q("area", gt=0, plausible=(None, 1e-4))
+    # a flat bundle's (tape's) thickness: the contact distance of the laid stack (docs/bundles.md);
+    # none: the population is left as drawn
+    bundle_thickness: Optional[Q("length", gt=0, plausible=(None, 0.01))] = None
     aspect_ratio: float | None = pydantic.Field(default=None, gt=1)
     youngs_modulus: Q("pressure", gt=0)
     shape_factor: float = pydantic.Field(default=1.0, ge=-1, le=1)

@@ -54,6 +54,7 @@ class Document:
     def __init__(self, data: dict, file: str, lines: dict[tuple, int] | None = None):
         self.data, self.file, self.lines = data, file, lines or {}
         self.overridden: dict[tuple, str] = {}
+        self.spliced: dict[tuple, "Document"] = {}     # documents read into this one, by key
 
     @classmethod
     def read(cls, path: str | Path) -> "Document":
@@ -99,7 +100,7 @@ class Document:
     def override(self, assignments: list[str] | None) -> "Document":
         """A copy with ``dotted.key=value`` assignments applied (values read as YAML scalars)."""
         doc = Document(copy.deepcopy(self.data), self.file, self.lines)
-        doc.overridden = dict(self.overridden)
+        doc.overridden, doc.spliced = dict(self.overridden), dict(self.spliced)
         for item in assignments or []:
             key, sep, raw = item.partition("=")
             key = key.strip()
@@ -148,6 +149,9 @@ class Document:
         problems = []
         for e in exc.errors():
             loc = tuple(e["loc"])
+            cause = (e.get("ctx") or {}).get("error")
+            if isinstance(cause, KeyValueError):     # a model's check that names its key
+                loc += tuple(cause.key.split("."))
             key = ".".join(str(p) for p in loc)
             problems.append(f"key '{key}'{self._where(loc)}: {_reason(e)}")
         first = problems[0] if len(problems) == 1 else \
@@ -158,8 +162,21 @@ class Document:
         for parts, item in self.overridden.items():
             if loc[:len(parts)] == parts or parts[:len(loc)] == loc:
                 return f" (from --set {item})"
+        for key, inner in self.spliced.items():
+            if loc[:len(key)] == key:               # a value of the card the case names
+                line = inner.line(loc[len(key):])
+                return f" (in {inner.file}" + (f", line {line})" if line else ")")
         line = self.line(loc)
         return f" (line {line})" if line else ""
+
+
+class KeyValueError(ValueError):
+    """A model validator's complaint about one of its keys (``key`` dotted, from the model
+    validated), so that the message names that key and its line or --set."""
+
+    def __init__(self, key: str, message: str):
+        super().__init__(message)
+        self.key = key
 
 
 def _reason(e: dict) -> str:

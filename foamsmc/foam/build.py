@@ -41,6 +41,8 @@ PLANAR_ISOTROPIC = (0.5, 0, 0, 0.5, 0, 0)
 #: The initial bundle population of a case with a ``bundles`` section (and bundles.vtu).
 BUNDLES_FILE = "constant/bundles.csv"
 BUNDLE_PROPERTIES = "constant/bundleProperties"
+#: What laying the bundles did (a case whose card has fibers.bundle_thickness).
+LAYING_FILE = "constant/bundles_laying.txt"
 
 #: Where build-case keeps a case's initial-orientation file.
 ORIENTATION_FILE = "constant/initialOrientation.csv"
@@ -447,6 +449,22 @@ def render(case: Case) -> dict[str, str]:
     return {name: _render(name, values) for name in FILES}
 
 
+def _lay(case: Case, drawn, thickness: float, report: Path):
+    """The drawn population laid ``thickness`` apart in the stack's height; what it did
+    written to ``report`` (docs/bundles.md, "Laying the stack without interpenetration")."""
+    import time
+
+    from foamsmc.bundles import laying
+
+    g = case.geometry
+    start = time.perf_counter()
+    laid, result = laying.lay(drawn, g.stack_height, thickness)
+    volume = g.stack_length * case.numerics.foam.strip_width * g.stack_height
+    report.write_text(laying.summary(drawn, laid, result, thickness, volume,
+                                     time.perf_counter() - start))
+    return laid
+
+
 def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
     """Write the smcFoam case of the validated ``case`` into ``outdir``; returns its path.
 
@@ -483,6 +501,9 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
         if case.bundles is not None:             # the initial bundles (issue 6)
             from foamsmc.bundles import generation
             population = generation.from_case(case)
+            thickness = case.material.fibers.bundle_thickness
+            if thickness is not None:            # laid without interpenetration
+                population = _lay(case, population, thickness, tmp / LAYING_FILE)
             generation.write_csv(population, tmp / BUNDLES_FILE)
             generation.write_vtu(population, tmp / "bundles.vtu")
             (tmp / BUNDLE_PROPERTIES).write_text(_bundle_properties(case, population))
