@@ -72,7 +72,10 @@ def one_step(run: Path, time: str, work: Path, iterations: int, stabilisation: f
     log = subprocess.run(["smcFoam", "-case", str(work)], env=env, capture_output=True,
                          text=True).stdout
     (work / "log.smcFoam").write_text(log)
-    return np.array([float(f) for f in re.findall(r"PIMPLE: force (\S+) N", log)])
+    # the first step only: a step cut to land on a write time leaves a second one before endTime
+    steps = re.split(r"^Time = ", log, flags=re.M)
+    first = steps[1] if len(steps) > 1 else ""
+    return np.array([float(f) for f in re.findall(r"PIMPLE: force (\S+) N", first)])
 
 
 def main() -> None:

@@ -26,6 +26,13 @@ Description
     amplitude (P the period), so the window bounds the amplitude by about
     4 forceTolerance for W = 5, P = 20.
 
+    A slow mode that decays geometrically, F_k = F + c r^k, changes the
+    force by only (1 - r) of the distance left per iteration, and the test
+    passes 1/(1 - r) times too early (r = 0.96 to 0.996 on the trials:
+    docs/foam.md, Outer iterations). forceError() estimates that distance,
+    the change over 1 - r, r the ratio of the last changes summed over up to
+    a window to the ones before; the log shows it after every iteration.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef pressPimpleControl_H
@@ -55,6 +62,10 @@ class pressPimpleControl
 
         //- Force change of the last outer iteration
         scalar dF_;
+
+        //- Force changes of this trial's outer iterations, the last
+        //  2 forceWindow
+        DynamicList<scalar> changes_;
 
         //- Outer iterations since the force change last exceeded the
         //  tolerance
@@ -114,6 +125,18 @@ public:
             dF_ = F - F_;
             F_ = F;
             ++nF_;
+            if (nF_ >= 2)
+            {
+                changes_.append(dF_);
+                if (changes_.size() > 2*forceWindow_)
+                {
+                    changes_.remove(0);
+                }
+            }
+            else
+            {
+                changes_.clear();
+            }
             // forceChange() is GREAT for the first force of a step
             nSmall_ = forceChange() <= forceTolerance_ ? nSmall_ + 1 : 0;
         }
@@ -139,6 +162,44 @@ public:
         {
             nSmall_ = 0;
             nF_ = 0;
+            changes_.clear();
+        }
+
+        //- Decay ratio of the force changes: the last ones summed over the
+        //  window against the ones before (0 until there are enough)
+        scalar forceDecay() const
+        {
+            const label n = changes_.size()/2;
+            if (n < 1)
+            {
+                return 0;
+            }
+            scalar last = 0, before = 0;
+            for (label i = 0; i < n; ++i)
+            {
+                last += changes_[changes_.size() - 1 - i];
+                before += changes_[changes_.size() - 2 - i];
+            }
+            return mag(before) > VSMALL ? last/before : 0;
+        }
+
+        //- Estimated relative distance of the force from its converged
+        //  value: the last change over 1 - r for a monotone decay (r in
+        //  [0, 1), at most 1000 times the change), the change for an
+        //  oscillating one
+        scalar forceError() const
+        {
+            const scalar change = forceChange();
+            if (change >= GREAT)
+            {
+                return change;
+            }
+            if (changes_.size() < 2*min(forceWindow_, 2))
+            {
+                return GREAT;
+            }
+            const scalar r = forceDecay();
+            return r > 0 ? change*min(1/(1 - min(r, 0.999)), 1000.0) : change;
         }
 
         //- Relative force change of the last outer iteration

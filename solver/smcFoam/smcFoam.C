@@ -226,7 +226,8 @@ int main(int argc, char *argv[])
                 )
             );
             Info<< "PIMPLE: force " << pimple.force() << " N, change "
-                << pimple.forceChange() << endl;
+                << pimple.forceChange() << ", estimated error "
+                << pimple.forceError() << endl;
 
             #include "divergenceCheck.H"
 
