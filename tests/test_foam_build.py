@@ -408,6 +408,7 @@ after = float(entry("constant/pressProperties", "endAfterSwitch"))
 names = [p.name for p in pathlib.Path(".").iterdir() if p.is_dir()]
 times = sorted(float(n) for n in names if re.fullmatch(r"[0-9.]+(e-?\d+)?", n))
 t = times[-1] if entry("system/controlDict", "startFrom") == "latestTime" else 0.0
+print("trapFpe: Floating point exception trapping enabled (FOAM_SIGFPE).", flush=True)
 print(f"Starting time loop at {t:g}", flush=True)
 dat = pathlib.Path("postProcessing/press.dat")
 dat.parent.mkdir(exist_ok=True)
@@ -428,6 +429,10 @@ while t < min(end, switch + after) - 1e-9:
               "/lib/x86_64-linux-gnu/libc.so.6\n#3  Foam::GAMGSolver::solve(Foam::Field<double>&)"
               " const at ??:?\nFloating point exception (core dumped)", flush=True)
         sys.exit(136)
+    if os.environ.get("FAKE_FAIL") == "term" and t >= 0.3:
+        print("mpirun noticed that process rank 1 with PID 0 on node vm exited on signal 15 "
+              "(Terminated).", flush=True)
+        sys.exit(1)
     if os.environ.get("FAKE_FAIL") and t >= 0.3:
         print("--> FOAM FATAL ERROR: fake failure at t = %g" % t, flush=True)
         sys.exit(1)
@@ -485,6 +490,13 @@ def test_run_follows_the_solver_resumes_and_reports_failures(tmp_path, monkeypat
     for where in ("at t = 0.3 s", "outer iteration 7", "after solving for Ux (initial residual "
                   "0.5)", "in Foam::GAMGSolver::solve", "max_delta_t"):
         assert where in first, where
+
+    monkeypatch.setenv("FAKE_FAIL", "term")         # killed from outside: not called divergence
+    with pytest.raises(FoamRunError) as e:
+        run_case(d, resume=True, progress=False)
+    first = str(e.value).splitlines()[0]
+    assert "rank 1 was stopped by signal 15 (Terminated) from outside" in first
+    assert "floating-point" not in first
 
 
 # --------------------------------------------------------------------------- orientation file

@@ -36,10 +36,12 @@ def solver_failure(log: str, app: str = "smcFoam") -> str | None:
     """The cause of a solver stop in words, from its log: a floating-point exception (OpenFOAM's
     sigFpe trap: a division by zero, an overflow or an invalid operation) with the time, the
     outer iteration, the last equation solved and the routine it stopped in; an OpenFOAM fatal
-    error's message (smcFoam's own checks say there what diverged, where and what to try);
-    None if the log shows neither."""
-    if "sigFpe" in log or "Floating point exception" in log:
-        before = log[:log.find("sigFpe") if "sigFpe" in log else log.find("Floating point")]
+    error's message (smcFoam's own checks say there what diverged, where and what to try); a
+    rank stopped by a signal from outside (mpirun's report); None if the log shows none of them."""
+    # the trap itself, not OpenFOAM's banner "trapFpe: Floating point exception trapping enabled"
+    trap = re.search(r"sigFpe|^(?!trapFpe:).*Floating point exception(?! trapping)", log, re.M)
+    if trap:
+        before = log[:trap.start()]
         t = re.findall(r"^Time = (\S+)", before, re.M)
         it = re.findall(r"^PIMPLE: iteration (\d+)", before.rsplit("\nTime = ", 1)[-1], re.M)
         solved = re.findall(r"Solving for (\w+), Initial residual = ([^,\s]+)", before)
@@ -60,6 +62,10 @@ def solver_failure(log: str, app: str = "smcFoam") -> str | None:
                   log, re.S)
     if m and m.group(1).strip():
         return f"{app}: " + " ".join(m.group(1).split())
+    m = re.search(r"process rank (\d+) .*?exited on signal (\d+) \(([^)]*)\)", log)
+    if m:
+        return (f"{app}: rank {m.group(1)} was stopped by signal {m.group(2)} ({m.group(3)}) "
+                "from outside the solver (killed, or out of memory), not by the solution")
     return None
 
 
@@ -231,6 +237,7 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
     app = dictionary.entry(d / "system" / "controlDict", "application")
     log = d / f"log.{app}"
     offset = log.stat().st_size if log.exists() else 0    # -resume appends to the log
+    start = offset                                          # where this run's output begins
     # the environment of this installation (OpenFOAM, smcFoam; etc/openfoam.sh), then the case's
     # own Allrun; its own process group: a signal to foamsmc stops Allrun, mpirun and the
     # solver together
@@ -280,13 +287,20 @@ def _allrun(d: Path, args: list[str], progress: Progress | None) -> None:
         failed = [m for m in map(_FAILED.match, said) if m]
         if failed and failed[-1].group(2):
             what, name = failed[-1].group(1), failed[-1].group(2)
-            cause = solver_failure((d / name).read_text(errors="replace"), app) \
+            cause = solver_failure(_read_from(d / name, start), app) \
                 if name == f"log.{app}" and (d / name).is_file() else None
             raise FoamRunError(f"{what} failed in {d} (exit code {proc.returncode})"
                                + (f": {cause}" if cause else "") + f"; last {TAIL} lines of "
                                f"{d / name}:\n{tail(d / name)}")
         raise FoamRunError(f"./Allrun {' '.join(args)} failed in {d} (exit code "
                            f"{proc.returncode}):\n" + "\n".join(said[-TAIL:]))
+
+
+def _read_from(path: Path, offset: int) -> str:
+    """The text of ``path`` from byte ``offset`` on (a resumed run's part of its log)."""
+    with path.open("rb") as fh:
+        fh.seek(offset)
+        return fh.read().decode(errors="replace")
 
 
 class RunStopped(Exception):
