@@ -668,3 +668,34 @@ def test_a_diverging_run_stops_saying_where_and_when(tmp_path):
     assert "largest speed" in text and "numerics.foam.max_delta_t" in text
     assert re.search(r"the largest speed, \S+ m/s, in cell \d+ at \(", (d / "log.smcFoam").read_text())
     assert (d / "0" / "U").is_file()                                  # nothing lost
+
+
+def test_relaxed_viscosity_update_leaves_the_solution(tmp_path):
+    """PIMPLE viscosityRelaxation (the shear-thinning paste's eta(gamma_dot) relaxed
+    geometrically between outer iterations, updateProperties.H) changes how the outer
+    iterations get to a step's solution, not the solution: the tiny strip with the card's
+    n = 0.385 (isothermal) and EOS (the compacting SMC updates its mixture, so its viscosity, in
+    every outer iteration), the outer iterations converged tightly, the force and sensor
+    histories with omega = 0.5 within 0.3 % of the unrelaxed ones. The log shows each outer
+    iteration's estimated distance of the force from convergence."""
+    runs, iterations = {}, {}
+    for omega in (1.0, 0.5):
+        d = tmp_path / f"omega{omega:g}"
+        build_case(load_case(CASE, ["material.viscosity.alpha1=0", *NO_FIBERS,
+                                    "numerics.foam.force_tolerance=1e-6",
+                                    "numerics.foam.outer_correctors=300",
+                                    f"numerics.foam.viscosity_relaxation={omega:g}"]), d)
+        run_case(d, progress=False)
+        runs[omega] = press(d)
+        log = (d / "log.smcFoam").read_text()
+        assert "estimated error" in log
+        iterations[omega] = log.count("PIMPLE: iteration")
+    assert iterations[0.5] != iterations[1.0]           # the switch acts
+    a, b = runs[1.0], runs[0.5]
+    assert len(a["t"]) == len(b["t"]) and a["t"] == pytest.approx(b["t"], rel=1e-9)
+    late = a["t"] > 0.01
+    errF = np.abs(b["F"][late] / a["F"][late] - 1).max()
+    errp = max(np.abs(b[k][late] - a[k][late]).max() / np.abs(a[k][late]).max()
+               for k in a if k.startswith("p_"))
+    print(f"\nviscosity relaxed 0.5 against unrelaxed: force {errF:.2e}, sensors {errp:.2e}")
+    assert errF < 3e-3 and errp < 3e-3

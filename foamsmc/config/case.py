@@ -182,6 +182,8 @@ class Foam(Strict):
     compaction: bool = True
     # under-relaxation of p_rgh per outer iteration (U's is set per cell, see fvSolution)
     pressure_relaxation: float = pydantic.Field(default=0.3, gt=0, le=1)
+    # the shear-thinning viscosity relaxed geometrically between outer iterations (1: not)
+    viscosity_relaxation: float = pydantic.Field(default=1.0, gt=0, le=1)
     end_after_switch: Optional[Q("time", gt=0, plausible=(None, HOUR))] = None    # default output.end_after_switch
     # how the press estimates dF/dhdot after the switch (pressController.H, docs/press.md)
     press_sensitivity: Literal["proportional", "secant"] = "proportional"

@@ -414,6 +414,7 @@ def render(case: Case) -> dict[str, str]:
                                else f.max_delta_t_filled),
         "nOuter": str(f.outer_correctors), "forceTolerance": num(f.force_tolerance),
         "pRelaxation": num(f.pressure_relaxation),
+        "viscosityRelaxation": num(f.viscosity_relaxation),
         # compacting, the SMC's phase fraction in every outer iteration: once per step its
         # compaction source lags the pressure and the SMC's mass drifts (0.7 % over the 75 %
         # trial); incompressible, once per step is 25 % faster and changes nothing

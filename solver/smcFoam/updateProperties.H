@@ -6,8 +6,28 @@
         min(max(alpha1, scalar(0)), scalar(1))
     );
 
-    mu = mixture.mu();
-    muSmc = rho10*mixture.nuModel1().nu();
+    // The viscosity at this iteration's strain rate, relaxed geometrically
+    // from the last iteration's (PIMPLE viscosityRelaxation,
+    // numerics.foam.viscosity_relaxation, default 1: none;
+    // not in a step's first iteration). The shear-thinning paste (n = 0.385)
+    // makes the outer iterations a Picard iteration on eta(gamma_dot), which
+    // without it ends in a limit cycle (docs/foam.md, Outer iterations).
+    const scalar muRelax =
+        pimple.firstIter()
+      ? 1
+      : pimple.dict().lookupOrDefault<scalar>("viscosityRelaxation", 1);
+    if (muRelax < 1)
+    {
+        const volScalarField mu0("mu0", mu);
+        const volScalarField muSmc0("muSmc0", muSmc);
+        mu = mu0*pow(mixture.mu()/mu0, muRelax);
+        muSmc = muSmc0*pow(rho10*mixture.nuModel1().nu()/muSmc0, muRelax);
+    }
+    else
+    {
+        mu = mixture.mu();
+        muSmc = rho10*mixture.nuModel1().nu();
+    }
 
     // Viscosity on the boundary faces: by default that of the wall cell
     // (wallViscosity cell), not the one of the face temperature. At a hot
