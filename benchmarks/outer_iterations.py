@@ -60,8 +60,11 @@ def one_step(run: Path, time: str, work: Path, iterations: int, stabilisation: f
             f"stabilisationIsotropic {stabilisation:g};")]
     for entry in pimple:
         key, value = entry.split("=", 1)
-        sub.append((work / "system/fvSolution", rf"^(\s*)PIMPLE\s*\{{",
-                    rf"\g<0>\n\1    {key} {value};"))
+        fv = work / "system/fvSolution"
+        if re.search(rf"^\s*{key}\s+[^;]*;", fv.read_text(), re.M):    # the case has it: replace
+            sub.append((fv, rf"^(\s*){key}\s+[^;]*;", rf"\g<1>{key} {value};"))
+        else:
+            sub.append((fv, rf"^(\s*)PIMPLE\s*\{{", rf"\g<0>\n\1    {key} {value};"))
     for entry in orientation:
         key, value = entry.split("=", 1)
         sub.append((work / "constant/orientationProperties", r"^stabilisationIsotropic[^\n]*$",
