@@ -28,40 +28,41 @@ runTime.setDeltaT
     false
 );
 
-// Land on the write times, the multiples of writeInterval (writeControl
-// adjustable), by equal steps over the last two: not by Time's adjustment,
-// which counts write times from the start time, so that a run restarted from
-// a write time takes the uninterrupted run's steps
-if (adjustTimeStep && runTime.controlDict().get<word>("writeControl") == "adjustable")
+// Land on a time within the next two steps by equal steps
+auto landOn = [&runTime](const scalar target)
 {
-    const scalar w = runTime.controlDict().get<scalar>("writeInterval");
-    const scalar t = runTime.value();
-    const scalar next = w*(std::floor(t/w*(1 + 1e-12) + 1e-9) + 1);
-    const scalar remaining = next - t;
+    const scalar remaining = target - runTime.value();
     const scalar dt = runTime.deltaTValue();
     if (remaining > 1e-9*dt && remaining < 2*dt)
     {
-        const scalar n = std::ceil(remaining/dt - 1e-9);
-        runTime.setDeltaT(remaining/n, false);
+        runTime.setDeltaT(remaining/std::ceil(remaining/dt - 1e-9), false);
     }
+};
+
+// Land on the write times, the multiples of writeInterval (writeControl
+// adjustable): not by Time's adjustment, which counts write times from the
+// start time, so that a run restarted from a write time takes the
+// uninterrupted run's steps
+if (adjustTimeStep && runTime.controlDict().get<word>("writeControl") == "adjustable")
+{
+    const scalar w = runTime.controlDict().get<scalar>("writeInterval");
+    landOn(w*(std::floor(runTime.value()/w*(1 + 1e-12) + 1e-9) + 1));
 }
 
 // Land on endTime: Time::run() ends a run within half a step of it, so a
 // run could stop short of its endTime (and a restart then drifts off the
-// write times). Over the last two steps, equal steps to endTime.
+// write times)
 {
-    const scalar remaining = runTime.endTime().value() - runTime.value();
-    const scalar dt = runTime.deltaTValue();
-    if (remaining > 1e-9*dt && remaining < 2*dt)
-    {
-        const scalar n = std::ceil(remaining/dt - 1e-9);
-        runTime.setDeltaT(remaining/n, false);
-    }
+    landOn(runTime.endTime().value());
 
     // The step that ends the run is written whatever the write interval:
     // a run that stops at endTime keeps its last state (a restart and post
     // need it, and reconstructPar needs a time to reconstruct)
-    if (remaining < 1.5*runTime.deltaTValue())
+    if
+    (
+        runTime.endTime().value() - runTime.value()
+      < 1.5*runTime.deltaTValue()
+    )
     {
         runTime.writeOnce();
     }

@@ -16,18 +16,19 @@
         pimple.firstIter()
       ? 1
       : pimple.dict().lookupOrDefault<scalar>("viscosityRelaxation", 1);
-    if (muRelax < 1)
+    auto update = [muRelax](volScalarField& f, const tmp<volScalarField>& fNew)
     {
-        const volScalarField mu0("mu0", mu);
-        const volScalarField muSmc0("muSmc0", muSmc);
-        mu = mu0*pow(mixture.mu()/mu0, muRelax);
-        muSmc = muSmc0*pow(rho10*mixture.nuModel1().nu()/muSmc0, muRelax);
-    }
-    else
-    {
-        mu = mixture.mu();
-        muSmc = rho10*mixture.nuModel1().nu();
-    }
+        if (muRelax < 1)
+        {
+            f = f*pow(fNew/f, muRelax);
+        }
+        else
+        {
+            f = fNew;
+        }
+    };
+    update(mu, mixture.mu());
+    update(muSmc, rho10*mixture.nuModel1().nu());
 
     // Viscosity on the boundary faces: by default that of the wall cell
     // (wallViscosity cell), not the one of the face temperature. At a hot
