@@ -5,9 +5,10 @@ that cross at right angles, one above the other.
 Overdamped, a segment of drag resistance zeta = eta l [c_par p p + c_perp (I - p p)] pushed by
 a contact force f moves by zeta^-1 f against the matrix, so the pair's steady states are exact:
 
-* pressed together by u_z = -eps (z - z_c), a rigid contact stops the axes 2R apart; with
-  zeta_a = 2 zeta_b across them the pair settles where both move at the same speed, centre
-  z_c - R/3, and the contact force is 2 eps R zeta_a zeta_b/(zeta_a + zeta_b);
+* pressed together by u_z = -eps (z - z_c), a rigid contact stops the axes the contact
+  thickness D apart (2R, or a tape's thickness); with zeta_a = 2 zeta_b across them the pair
+  settles where both move at the same speed, centre z_c - D/6, and the contact force is
+  eps D zeta_a zeta_b/(zeta_a + zeta_b);
 * a gap g apart in shear u_x = gamma_dot (z - z_c), the lubrication film
   c = eta d_a^2/(|sin phi| g) (d_a = 2R, crossing at right angles) slows their relative slip
   from gamma_dot (2R + g) to that/(1 + c (1/zeta_a + 1/zeta_b)) along x;
@@ -49,31 +50,37 @@ def log_column(d: Path, name: str) -> np.ndarray:
                                                   (d / "log.smcBundleFlow").read_text())])
 
 
-def test_rigid_contact_stops_the_pair_and_balances_the_drag(tmp_path):
+@pytest.mark.parametrize("thickness", [None, 0.05e-3], ids=["round 2R", "tape 0.05 mm"])
+def test_rigid_contact_stops_the_pair_and_balances_the_drag(tmp_path, thickness):
+    """Axes touch at the contact thickness D: 2R for the card's round bundles, the tape's
+    thickness when the card gives fibers.bundle_thickness (about a quarter of 2R here)."""
     R = load_case(CASE).material.fibers.radius
+    D = 2 * R if thickness is None else thickness
     eps = 1.0
     nodes, start = crossing(ZC + 0.5e-3, ZC - 0.5e-3)
+    settings = () if thickness is None else (f"material.fibers.bundle_thickness={thickness} m",)
     d = flow_case(tmp_path / "press", lambda c: np.column_stack(
-        [0 * c[:, 0], 0 * c[:, 0], -eps * (c[:, 2] - ZC)]), nodes, start, dt=0.01, end=8.0,
-        write=0.5, contact=True)
+        [0 * c[:, 0], 0 * c[:, 0], -eps * (c[:, 2] - ZC)]), nodes, start, dt=0.01, end=9.5,
+        write=0.5, contact=True, settings=settings)
     p = properties(d)
+    assert p.get("contactThickness", 2 * R) == pytest.approx(D)
     zeta_a, zeta_b = LA * p["dragNormal"], LB * p["dragNormal"]        # eta = 1 Pa s
     gaps = []
     for t, x in written(d):
-        gaps.append((x[0:2, 2].mean() - x[2:4, 2].mean()) / (2 * R))
+        gaps.append((x[0:2, 2].mean() - x[2:4, 2].mean()) / D)
     gaps = np.array(gaps)
-    t_meet = np.log(1e-3 / (2 * R)) / eps                             # without contact
+    t_meet = np.log(1e-3 / D) / eps                                   # without contact
     z_mid = 0.5 * (x[0:2, 2].mean() + x[2:4, 2].mean()) - ZC
     force = log_column(d, "contact force")[-1]
-    exact = 2 * eps * R * zeta_a * zeta_b / (zeta_a + zeta_b)
+    exact = eps * D * zeta_a * zeta_b / (zeta_a + zeta_b)
     drag = re.findall(r"drag \((\S+) (\S+) (\S+)\)", (d / "log.smcBundleFlow").read_text())[-1]
-    print(f"\naxes apart / 2R: min {gaps.min():.8f}, last {gaps[-1]:.8f} (meeting at "
-          f"t = {t_meet:.2f} s); pair centre {z_mid / R:+.5f} R (exact -1/3); contact force "
+    print(f"\naxes apart / D: min {gaps.min():.8f}, last {gaps[-1]:.8f} (meeting at "
+          f"t = {t_meet:.2f} s); pair centre {z_mid / D:+.5f} D (exact -1/6); contact force "
           f"{force:.6e} N, exact {exact:.6e} ({force / exact - 1:+.1e}); total drag z "
           f"{float(drag[2]):.1e} N")
     assert gaps.min() > 1 - 1e-6                                       # no penetration
     assert gaps[-1] == pytest.approx(1.0, abs=1e-6)                    # touching at the end
-    assert z_mid / R == pytest.approx(-1 / 3, abs=0.01)
+    assert z_mid / D == pytest.approx(-1 / 6, abs=0.005)
     assert force == pytest.approx(exact, rel=0.01)
     assert abs(float(drag[2])) < 1e-6 * exact                          # internal forces
     np.testing.assert_allclose(np.linalg.norm(x[1] - x[0]), LA, rtol=1e-9)

@@ -350,6 +350,45 @@ def test_post_warns_about_vent_loss_and_overlays_oned(case, built, tmp_path):
     assert (out / "results_vs_oned.png").is_file() and (out / "oned/timeseries.csv").is_file()
 
 
+@needs_openfoam
+def test_post_reports_the_air_a_filled_tool_still_holds(case, meshed, tmp_path):
+    """The front at the tool's end is not a full tool: the air left at the last write time
+    (the cells' 1 - alpha weighed by their volumes, here against OpenFOAM's own cell centres
+    and volumes) is reported with where it sits, and a warning from 0.1 % of the tool's
+    volume."""
+    from foamsmc.foam.post import air_left, summary
+    d = tmp_path / "air"
+    shutil.copytree(meshed, d)
+    centres = read_internal_field(d / "0" / "C")
+    v = read_internal_field(d / "0" / "V")
+    L, dz = case.geometry.tool_length, case.geometry.stack_height / case.numerics.foam.cells_z
+    alpha = np.ones(len(centres))
+    pocket = (centres[:, 0] > L - 0.1) & (centres[:, 2] < dz)  # the last 2 of 16 columns, bottom
+    alpha[pocket] = 0.25
+    (d / "2").mkdir()
+    (d / "2" / "alpha.smc").write_text(
+        "FoamFile { version 2.0; format ascii; class volScalarField; object alpha.smc; }\n"
+        "dimensions [0 0 0 0 0 0 0];\n"
+        f"internalField nonuniform List<scalar> {len(alpha)}\n(\n"
+        + "\n".join(f"{a:g}" for a in alpha) + "\n);\nboundaryField {}\n")
+    air, x0, x1 = air_left(d, case)
+    # 2 of the 64 cells, 3/4 air
+    assert pocket.sum() == 2 and air == pytest.approx(0.75 * v[pocket].sum() / v.sum(), rel=1e-12)
+    assert (x0, x1) == pytest.approx((centres[pocket, 0].min(), centres[pocket, 0].max()))
+    data = read_press_dat(_press_dat(d / "postProcessing/press.dat", case) and
+                          d / "postProcessing/press.dat")
+    data["X"] = np.where(data["t"] >= 2.5, L, 0.6 * L)
+    text = summary(data, case, d)
+    assert f"air left in the tool      {air * 100:.2f} %" in text
+    assert "does not fill the tool" in text
+    alpha[:] = 1
+    (d / "2" / "alpha.smc").write_text((d / "2" / "alpha.smc").read_text().split("(")[0]
+                                       + "(\n" + "\n".join("1" for _ in alpha)
+                                       + "\n);\nboundaryField {}\n")
+    text = summary(data, case, d)
+    assert "air left in the tool      0.00 %" in text and "does not fill" not in text
+
+
 def test_press_dat_errors_name_the_file(tmp_path):
     f = tmp_path / "press.dat"
     f.write_text("# t h hdot F mode\n0 0.0045 -0.001 0 velocity\n")

@@ -300,6 +300,7 @@ def _bundle_properties(case: Case, population) -> str:
     from foamsmc.bundles import drag
     r = drag.aspect_ratio(case)
     c_par, c_perp = drag.coefficients(r)
+    thickness = case.material.fibers.bundle_thickness
     return _render(BUNDLE_PROPERTIES, {
         "bundleCount": str(population.count), "dragAspectRatio": num(r),
         "dragAspect": case.bundles.drag_aspect_ratio, "dragParallel": num(c_par),
@@ -307,6 +308,9 @@ def _bundle_properties(case: Case, population) -> str:
         "coupling": {"two_way": "twoWay", "one_way": "oneWay"}[case.bundles.coupling],
         "contact": "yes" if case.bundles.contact else "no",
         "lubrication": "yes" if case.bundles.lubrication else "no",
+        "contactThickness": ("// contactThickness  (2 bundleRadius)" if thickness is None else
+                             f"contactThickness {num(thickness)};      // m: the card's "
+                             "bundle_thickness, the stack laid this far apart"),
         "contactStiffness": ("// contactStiffness  1e3;" if case.bundles.contact_stiffness is None
                              else f"contactStiffness  {num(case.bundles.contact_stiffness)};")})
 

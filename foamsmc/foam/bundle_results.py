@@ -123,9 +123,10 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
         lines.append(f"  CPU seconds               matrix {matrix:.1f}, bundles {bundle:.1f} "
                      f"({bundle / max(matrix, 1e-12):.2f} x the matrix)")
         if "contacts" in s and s["contacts"][-1] > 0:
-            deep = (f"at most {s['deepContacts'].max():.0f} pairs beyond it by > 10 % of 2R, "
-                    if "deepContacts" in s else "")
+            deep = (f"at most {s['deepContacts'].max():.0f} pairs beyond it by > 10 % of the "
+                    "contact thickness, " if "deepContacts" in s else "")
             lines.append(f"  bundle contact            {s['contacts'][-1]:.0f} segment pairs touching "
                          f"at the end, {s['toleratedContacts'][-1]:.0f} of them by an initial "
-                         f"overlap; {deep}the largest beyond it {s['overlap'].max():.2f} of 2R")
+                         f"overlap; {deep}the largest beyond it {s['overlap'].max():.2f} of the contact "
+                         "thickness")
     return lines

@@ -81,6 +81,28 @@ def vent_loss(data: dict[str, np.ndarray]) -> float:
     return float(data["smcOut"][-1] / data["smcMass"][0])
 
 
+#: Air a filled tool may hold at the end, relative to the tool's volume.
+MAX_AIR_LEFT = 1e-3
+
+
+def air_left(case_dir: Path, case) -> tuple[float, float, float] | None:
+    """The air in the tool at the last write time: its fraction of the tool's volume and the
+    x range (m) of the cells holding more than 1 % of it; None without a write time after 0.
+
+    The squeeze scales every cell alike, so the first contact's block mesh weighs the cells."""
+    from foamsmc.foam.build import Mesh
+    from foamsmc.foam.fields import read_internal_field, write_times
+    times = [t for t in write_times(case_dir, ("alpha.smc",)) if float(t) > 0]
+    if not times:
+        return None
+    mesh = Mesh.from_case(case)
+    volumes = mesh.volumes()
+    alpha = np.clip(read_internal_field(case_dir / times[-1] / "alpha.smc", len(volumes)), 0, 1)
+    air = float(np.sum((1 - alpha) * volumes) / volumes.sum())
+    x = mesh.cells()[0][:, 0][alpha < 0.99]
+    return (air, float(x.min()), float(x.max())) if len(x) else (air, np.nan, np.nan)
+
+
 def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
     """The one-screen summary of a run."""
     g = case.geometry
@@ -106,6 +128,16 @@ def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
     if tf is not None:
         lines.append(f"  tool filled (front at the end) {tf:8.3f} s"
                      + (f", {tf - ts:.3f} s after the switch" if ts is not None else ""))
+        air = air_left(case_dir, case)
+        if air is not None:
+            where = (f", in x = {units.to(air[1], 'mm'):.0f} .. {units.to(air[2], 'mm'):.0f} mm"
+                     if air[0] > 0 and np.isfinite(air[1]) else "")
+            lines.append(f"  air left in the tool      {air[0] * 100:.2f} % of its volume at the "
+                         f"last write time{where}")
+            if air[0] >= MAX_AIR_LEFT:
+                lines.append("  WARNING: the front reached the tool's end but the charge does not "
+                             "fill the tool: air closed in by the paste (at the vent or behind "
+                             "the front) cannot leave, smcFoam's air being incompressible")
     lines += [f"  peak force                {units.to(F.max(), 'kN'):8.1f} kN",
               f"  final gap                 {units.to(h[-1], 'mm'):8.3f} mm"]
     sensors = [k for k in data if k.startswith("p_")]

@@ -4,9 +4,9 @@
 // postProcessing/bundles.dat: per step the bundles' length error, total drag
 // and its power, the CPU split between the matrix and the bundles, and the
 // bundles' contact (pairs touching, initial overlaps still tolerated, pairs
-// beyond them by more than 10 % of 2R, the largest overlap beyond them
-// relative to 2R, sums of
-// the normal and the lubrication forces' magnitudes). A restart appends, as
+// beyond them by more than 10 % of the contact thickness, the largest
+// overlap beyond them relative to it, sums of the normal and the lubrication
+// forces' magnitudes). A restart appends, as
 // to press.dat; the CPU seconds count from the restart.
 
 autoPtr<bundleCloud> bundles;

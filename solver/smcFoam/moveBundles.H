@@ -22,7 +22,7 @@ if (bundles.valid())
     {
         Info<< ", contacts " << bundles->contacts() << " ("
             << bundles->toleratedContacts() << " initial overlaps tolerated; "
-            << bundles->deepContacts() << " beyond them by > 10 % of 2R, at most "
+            << bundles->deepContacts() << " beyond them by > 10 % of the contact thickness, at most "
             << bundles->maxOverlap() << "; " << bundles->contactPairs()
             << " pairs, " << bundles->sweeps() << " sweeps; seconds finding "
             << bundles->contactSplit()[0] << ", lubrication "

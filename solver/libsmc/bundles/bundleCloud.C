@@ -651,9 +651,14 @@ void Foam::bundleCloud::react
 
 Foam::Pair<Foam::scalar> Foam::bundleCloud::moldRange() const
 {
-    // Between the molds (flat, the mesh's z range), a bundle radius away
+    // Between the molds (flat, the mesh's z range), half the contact
+    // thickness away (a bundle radius unless contactThickness is given)
     const boundBox bb(mesh_.points(), true);
-    const scalar R = dict_.lookupOrDefault<scalar>("bundleRadius", 0);
+    const scalar R = 0.5*dict_.lookupOrDefault<scalar>
+    (
+        "contactThickness",
+        2*dict_.lookupOrDefault<scalar>("bundleRadius", 0)
+    );
     return Pair<scalar>
     (
         min(bb.min().z() + R, bb.centre().z()),

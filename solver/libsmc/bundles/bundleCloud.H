@@ -436,8 +436,9 @@ public:
         vector totalReaction() const;
 
         //- Contact of the last step: pairs touching, largest overlap
-        //  beyond a pair's allowance relative to 2R, sum of the normal and of the lubrication forces'
-        //  magnitudes (N); zero without contact
+        //  beyond a pair's allowance relative to the contact thickness,
+        //  sum of the normal and of the lubrication forces' magnitudes
+        //  (N); zero without contact
         label contacts() const
         {
             return contact_.valid() ? contact_->contacts() : 0;
@@ -454,7 +455,8 @@ public:
             return contact_.valid() ? contact_->tolerated() : 0;
         }
 
-        //- Pairs overlapping by more than 10 % of 2R beyond their allowance
+        //- Pairs overlapping by more than 10 % of the contact thickness
+        //  beyond their allowance
         label deepContacts() const
         {
             return contact_.valid() ? contact_->deep() : 0;

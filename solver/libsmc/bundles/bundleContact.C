@@ -203,12 +203,14 @@ void Foam::bundleContact::push
 Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
 :
     R_(R),
+    D_(dict.lookupOrDefault<scalar>("contactThickness", 2*R)),
     stiffness_(dict.lookupOrDefault<scalar>("contactStiffness", 0)),
     lubrication_(dict.lookupOrDefault<bool>("lubrication", true)),
     range_(dict.lookupOrDefault<scalar>("lubricationRange", R)),
     minGap_(dict.lookupOrDefault<scalar>("lubricationMinGap", 0.1*R)),
     sweeps_(dict.lookupOrDefault<label>("contactSweeps", 20)),
     tolerance_(dict.lookupOrDefault<scalar>("contactTolerance", 0.01)),
+    omega_(dict.lookupOrDefault<scalar>("contactOverRelaxation", 1)),
     phaseStart_(label(0)),
     mine_(labelPair(0, 0)),
     dt_(0),
@@ -220,17 +222,18 @@ Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
     normalForce_(0),
     lubricationForce_(0)
 {
-    if (R_ <= 0)
+    if (R_ <= 0 || D_ <= 0)
     {
         FatalIOErrorInFunction(dict)
-            << "contact needs bundleRadius > 0 (m), got " << R_
-            << exit(FatalIOError);
+            << "contact needs bundleRadius > 0 and contactThickness > 0 (m),"
+            << " got " << R_ << " and " << D_ << exit(FatalIOError);
     }
-    if (minGap_ <= 0 || range_ < 0 || sweeps_ < 1)
+    if (minGap_ <= 0 || range_ < 0 || sweeps_ < 1 || omega_ <= 0 || omega_ >= 2)
     {
         FatalIOErrorInFunction(dict)
-            << "expected lubricationMinGap > 0, lubricationRange >= 0 and "
-            << "contactSweeps >= 1" << exit(FatalIOError);
+            << "expected lubricationMinGap > 0, lubricationRange >= 0, "
+            << "contactSweeps >= 1 and 0 < contactOverRelaxation < 2"
+            << exit(FatalIOError);
     }
 }
 
@@ -254,7 +257,7 @@ void Foam::bundleContact::detect
 
     // Two segments are candidates when their axes are within reach: the
     // contact, the lubrication film and a margin for the step's sweeps
-    const scalar reach = 2*R_ + (lubrication_ ? range_ : 0) + 0.5*R_;
+    const scalar reach = D_ + (lubrication_ ? range_ : 0) + 0.5*R_;
 
     // Bounding boxes grown by reach/2: two overlap iff the segments may be
     // within reach
@@ -576,7 +579,7 @@ void Foam::bundleContact::lubricate
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
         const closest c(between(x, A, B));
-        const scalar g = c.d - da;
+        const scalar g = c.d - D_;
         if (g >= range_) return;
 
         // relative tangential velocity of the two points over the step
@@ -638,13 +641,14 @@ Foam::scalar Foam::bundleContact::separate
     const List<symmTensor>& m
 )
 {
-    // Pair by pair (projected Gauss-Seidel): the change of the pair's
-    // impulse this step that leaves it the overlap its impulse allows
-    // (none beyond the allowance when rigid), the impulse kept >= 0 (a
+    // Pair by pair (projected Gauss-Seidel, the change over-relaxed by
+    // omega): the change of the pair's impulse this step that leaves it the
+    // overlap its impulse allows (none beyond the allowance when rigid),
+    // the impulse kept >= 0 (a
     // contact pushes, never pulls), applied before the next pair is looked
     // at. Changes below a thousandth of the tolerance are left: corrections
     // at round-off would keep every pair moving
-    const scalar slack = 1e-3*tolerance_*2*R_;
+    const scalar slack = 1e-3*tolerance_*D_;
     scalar worst = 0;
     auto correct = [&](const label p)
     {
@@ -652,14 +656,15 @@ Foam::scalar Foam::bundleContact::separate
         const labelPair& B = segments[pairs_[p].second()];
         const closest c(between(x, A, B));
         const scalar excess =
-            2*R_ - c.d - allow_[p] - compliance_*impulse_[p];
+            D_ - c.d - allow_[p] - compliance_*impulse_[p];
         if (excess <= slack && impulse_[p] <= 0) return;
         const scalar mob =
             c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
-        const scalar change = max(excess/(mob + compliance_), -impulse_[p]);
+        const scalar change =
+            max(omega_*excess/(mob + compliance_), -impulse_[p]);
         const scalar move = mag(change)*(mob + compliance_);
         if (move <= slack) return;
-        worst = max(worst, move/(2*R_));
+        worst = max(worst, move/D_);
         impulse_[p] += change;
         push(x, A, B, c, m, change*c.n);
     };
@@ -688,7 +693,7 @@ void Foam::bundleContact::tolerate
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const scalar d = 2*R_ - between(x, A, B).d;
+        const scalar d = D_ - between(x, A, B).d;
         allow_[p] = max(d, scalar(0));
         if (d > 0)
         {
@@ -708,7 +713,7 @@ void Foam::bundleContact::finish
     const List<labelPair>& segments
 )
 {
-    // Touching: within a part in 1e6 of 2R (a removed overlap); an
+    // Touching: within a part in 1e6 of D (a removed overlap); an
     // allowance shrinks to the overlap left, and goes once it is open
     // (a pair out of the candidates has opened by more than the margin).
     // Each rank looks at its share of the pairs
@@ -722,14 +727,14 @@ void Foam::bundleContact::finish
     {
         const labelPair& A = segments[pairs_[p].first()];
         const labelPair& B = segments[pairs_[p].second()];
-        const scalar delta = 2*R_ - between(x, A, B).d;
-        if (delta > -2e-6*R_)
+        const scalar delta = D_ - between(x, A, B).d;
+        if (delta > -1e-6*D_)
         {
             ++contacts_;
         }
         const scalar allowed = allow_[p];
-        overlap_ = max(overlap_, (delta - allowed)/(2*R_));
-        if (delta - allowed > 0.2*R_)
+        overlap_ = max(overlap_, (delta - allowed)/D_);
+        if (delta - allowed > 0.1*D_)
         {
             ++deep_;
         }

@@ -6,8 +6,10 @@ Class
 
 Description
     Contact between fiber bundles (model.md §5; paper section 3.2): the
-    segments are cylinders of the bundles' radius R; two segments closer
-    than 2R overlap, and the thin matrix film between two segments shears.
+    two segments whose axes are closer than the contact thickness D
+    overlap (contactThickness: a flat tape's thickness; default 2R, the
+    cylinders of the bundles' radius R), and the thin matrix film between
+    two segments shears.
 
     In the overdamped, stiff-drag motion of bundleCloud a force f on a node
     moves it by M.f dt against the matrix, with the node's mobility
@@ -126,8 +128,11 @@ private:
 
     // Private data
 
-        //- Bundle radius (m): axes 2R apart touch
+        //- Bundle radius (m): the film's width d_a = 2R
         scalar R_;
+
+        //- Contact thickness (m): axes D apart touch
+        scalar D_;
 
         //- Penalty stiffness (N/m); <= 0: rigid
         scalar stiffness_;
@@ -140,9 +145,13 @@ private:
 
         //- Gauss-Seidel sweeps per step at most (normal contact and lengths
         //  alternately), until no correction is more than tolerance_
-        //  (relative to 2R)
+        //  (relative to D)
         label sweeps_;
         scalar tolerance_;
+
+        //- Over-relaxation of each pair's impulse change in the sweeps
+        //  (projected SOR, 0 < omega < 2; 1: Gauss-Seidel)
+        scalar omega_;
 
         //- Candidate segment pairs of this step (sorted) and the overlap
         //  each may keep (m)
@@ -170,8 +179,8 @@ private:
         scalar compliance_;
 
         //- Last step: pairs in contact, pairs with an allowance, pairs
-        //  overlapping by more than 10 % of 2R beyond it, the largest
-        //  overlap beyond the allowance (relative to 2R), sum of the normal
+        //  overlapping by more than 10 % of D beyond it, the largest
+        //  overlap beyond the allowance (relative to D), sum of the normal
         //  and of the lubrication forces' magnitudes (N)
         label contacts_;
         label tolerated_;
@@ -220,9 +229,10 @@ public:
 
     // Constructors
 
-        //- From bundleProperties' entries (contactStiffness,
-        //  lubrication, lubricationRange, lubricationMinGap,
-        //  contactSweeps) and the bundle radius R (m)
+        //- From bundleProperties' entries (contactThickness,
+        //  contactStiffness, lubrication, lubricationRange,
+        //  lubricationMinGap, contactSweeps, contactTolerance,
+        //  contactOverRelaxation) and the bundle radius R (m)
         bundleContact(const dictionary& dict, const scalar R);
 
 
@@ -297,7 +307,7 @@ public:
             return tolerated_;
         }
 
-        //- Pairs overlapping by more than 10 % of 2R beyond their allowance
+        //- Pairs overlapping by more than 10 % of D beyond their allowance
         label deep() const
         {
             return deep_;
