@@ -342,3 +342,68 @@ def test_the_paper_pi_press_follows_the_oned_model(tmp_path):
     assert np.any(p["mode"] == "force") and diff < 0.05
     _, q = run(tmp_path / "pi", *overrides[:-1], "press.controller=pi")
     assert np.any(q["mode"] == "force") and np.all(np.isfinite(q["F"]))
+
+
+def test_air_closed_in_by_the_paste_is_squeezed_by_boyles_law(tmp_path):
+    """The full mold with a pocket of air inside the charge (4 columns by 2 layers of cells at
+    mid-gap, 3.3 % of the volume; the vent shut by the paste), closing at 1 mm/s, the paste
+    thin (eta = 360 Pa s) and frictionless so that the pressure is uniform: with compressible air
+    (numerics.foam.air) the mold's volume loss is shared by the SMC's compaction and the
+    pocket's isothermal compression, V = m/rho1(p) + V_a0 p_atm/(p_atm + p), and the sensors
+    and the force follow the p of that balance plus the compaction's (4/3) eta |hdot|/h
+    (within 2 % + 1 kPa from 10 ms on; 0.44 bar at the end). Incompressible air would leave
+    all of it to the SMC: 1.18 bar."""
+    from scipy.optimize import brentq
+
+    from foamsmc.foam.build import AIR, Mesh
+    from foamsmc.foam.fields import read_internal_field
+    from foamsmc.foam.run import prepare_case
+
+    d = tmp_path / "pocket"
+    overrides = [*PASTE, "material.viscosity.D1=720 Pa*s", "material.friction.lambda=0 Pa s/m",
+                 "geometry.stack_length=200 mm",
+                 "numerics.foam.vent_open_to_end=0", "numerics.foam.air=compressible",
+                 "output.max_time=100 ms"]
+    case = load_case(CASE, overrides)
+    build_case(case, d)
+    prepare_case(d)
+    centres, layers = Mesh.from_case(case).cells()
+    pocket = (np.abs(centres[:, 0] - 0.1) < 0.01) & ((layers == 2) | (layers == 3))
+    field = d / "0" / "alpha.smc"
+    alpha = np.broadcast_to(read_internal_field(field), pocket.shape).copy()   # uniform 1
+    alpha[pocket] = 0.0
+    head, rest = field.read_text().split("internalField", 1)
+    field.write_text(f"{head}internalField nonuniform List<scalar> {len(alpha)}\n(\n"
+                     + "\n".join(f"{a:g}" for a in alpha) + f"\n);{rest.split(';', 1)[1]}")
+    run_case(d, resume=True, progress=False)
+    p = read_press_dat(d / "postProcessing" / "press.dat")
+
+    g, eos = case.geometry, case.material.eos
+    v = Mesh.from_case(case).volumes()
+    air0 = v[pocket].sum() / v.sum()
+    p_atm = AIR["p"]
+
+    def balance(pressure, h):            # tool volume = SMC + air, per volume at contact
+        smc = (1 - air0) * np.exp(brentq(lambda E: eos.pressure_of_strain(E) - pressure,
+                                         -0.5, 0.0))
+        return smc + air0 * p_atm / (p_atm + pressure) - h / g.stack_height
+
+    late = p["t"] > 0.01
+    eta = case.material.viscosity.D1 / 2
+    exact = np.array([brentq(balance, 1.0, 5e6, args=(h,)) for h in p["h"][late]]) \
+        + 4 / 3 * eta * np.abs(p["hdot"][late]) / p["h"][late]      # as 6.4, 109 Pa here
+    # incompressible air: the SMC takes all of the volume the mold loses
+    smc_alone = eos.pressure_of_strain(np.log((p["h"][late] / g.stack_height - air0)
+                                              / (1 - air0)))
+    sensors = np.array([p[f"p_{n}"][late] for n in g.sensors])
+    force = p["F"][late] / (g.tool_length * g.tool_width)
+    tolerance = 0.02 * exact + 1e3                 # 1 kPa: the flow into the pocket
+    err_s = (np.abs(sensors - exact) / tolerance).max()
+    err_F = (np.abs(force - exact) / tolerance).max()
+    print(f"\nair pocket {air0 * 100:.2f} % of the volume: at the end p {exact[-1] / 1e5:.3f} bar "
+          f"(Boyle + EOS), sensors {sensors[:, -1].min() / 1e5:.3f} .. "
+          f"{sensors[:, -1].max() / 1e5:.3f}, F/(LW) {force[-1] / 1e5:.3f}; the SMC alone would "
+          f"take {smc_alone[-1] / 1e5:.3f} bar; largest errors sensors {err_s:.2f}, force "
+          f"{err_F:.2f} of 2 % + 1 kPa")
+    assert smc_alone[-1] > 1.5 * exact[-1]                 # the test can tell the two apart
+    assert err_s < 1 and err_F < 1

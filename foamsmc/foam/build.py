@@ -47,8 +47,9 @@ LAYING_FILE = "constant/bundles_laying.txt"
 #: Where build-case keeps a case's initial-orientation file.
 ORIENTATION_FILE = "constant/initialOrientation.csv"
 
-#: Air displaced by the stack (SI): density, specific heat, conductivity.
-AIR = {"rho": 1.2, "Cp": 1005.0, "kappa": 0.026}
+#: Air displaced by the stack (SI): density at the ambient pressure p, specific heat,
+#: conductivity.
+AIR = {"rho": 1.2, "Cp": 1005.0, "kappa": 0.026, "p": 1e5}
 
 #: Patch names: the y faces are empty in 2d (one cell) and symmetry planes in 3d.
 SIDES = {"2d": ("frontAndBack", "empty"), "3d": ("sides", "symmetry")}
@@ -429,6 +430,8 @@ def render(case: Case) -> dict[str, str]:
         "D1": num(v.D1), "shearRate0": num(v.shear_rate_0), "nVisc": num(v.n),
         "Tstar": num(v.T_star), "alpha1": num(v.alpha1), "alpha2": num(v.alpha2),
         "rho": num(m.density), "airNu": num(f.air_viscosity), "airRho": num(AIR["rho"]),
+        "airCompressible": "yes" if f.air == "compressible" else "no",
+        "airPressure": num(AIR["p"]),
         "smcCp": num(th.specific_heat), "smcKappa": num(th.conductivity),
         "airCp": num(AIR["Cp"]), "airKappa": num(AIR["kappa"]),
         "widthScale": num(g.tool_width / f.strip_width),

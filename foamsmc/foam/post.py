@@ -135,9 +135,13 @@ def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
             lines.append(f"  air left in the tool      {air[0] * 100:.2f} % of its volume at the "
                          f"last write time{where}")
             if air[0] >= MAX_AIR_LEFT:
+                why = ("the press squeezes it (numerics.foam.air: compressible)"
+                       if case.numerics.foam.air == "compressible" else
+                       "the incompressible air keeps its volume (numerics.foam.air: "
+                       "compressible squeezes it)")
                 lines.append("  WARNING: the front reached the tool's end but the charge does not "
-                             "fill the tool: air closed in by the paste (at the vent or behind "
-                             "the front) cannot leave, smcFoam's air being incompressible")
+                             "fill the tool: the air the paste closed in (at the vent, behind a "
+                             f"folding front) cannot leave; {why}")
     lines += [f"  peak force                {units.to(F.max(), 'kN'):8.1f} kN",
               f"  final gap                 {units.to(h[-1], 'mm'):8.3f} mm"]
     sensors = [k for k in data if k.startswith("p_")]

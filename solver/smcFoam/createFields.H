@@ -84,9 +84,9 @@ alpha2 = 1.0 - alpha1;
 
 // The SMC's density at rest (transportProperties) and the air's
 const dimensionedScalar& rho10 = mixture.rho1();
-const dimensionedScalar& rho2 = mixture.rho2();
+const dimensionedScalar& rho20 = mixture.rho2();
 
-if (mag(rho10.value() - rho2.value()) < SMALL*rho10.value())
+if (mag(rho10.value() - rho20.value()) < SMALL*rho10.value())
 {
     FatalErrorInFunction
         << "The two phases must differ in density (the SMC flux is"
@@ -94,8 +94,47 @@ if (mag(rho10.value() - rho2.value()) < SMALL*rho10.value())
         << exit(FatalError);
 }
 
+// The air: incompressible (transportProperties airCompressible no, the
+// default) or an isothermal ideal gas, rho2 = rho20 (p + pAir)/pAir, p the
+// gauge pressure (0 at the vent) and pAir the ambient pressure at which it
+// has rho20 (airPressure, default 1e5 Pa): air the paste closes in (at the
+// vent, behind a folding front) is then squeezed by the press instead of
+// keeping its volume, as compressibleInterFoam's second phase
+const bool airCompressible
+(
+    mixture.lookupOrDefault<bool>("airCompressible", false)
+);
+const dimensionedScalar pAir
+(
+    "airPressure",
+    dimPressure,
+    mixture.lookupOrDefault<scalar>("airPressure", 1e5)
+);
+if (pAir.value() <= 0)
+{
+    FatalIOErrorInFunction(mixture)
+        << "airPressure " << pAir.value() << ": expected > 0 (Pa)"
+        << exit(FatalIOError);
+}
+const dimensionedScalar psi2("psi2", rho20/pAir);
+volScalarField rho2
+(
+    IOobject
+    (
+        "rho.air",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    ),
+    mesh,
+    rho20,
+    calculatedFvPatchScalarField::typeName
+);
+rho2.oldTime();
+
 // The SMC is compressible: its density follows the compaction EOS
-// (constant/compactionProperties) of its pressure; the air is not.
+// (constant/compactionProperties) of its pressure.
 compactionEOS compaction(mesh);
 if (mag(compaction.rho0() - rho10.value()) > 1e-9*rho10.value())
 {
@@ -254,7 +293,7 @@ const dimensionedScalar kappa2
     "kappa", dimConductivity,
     thermalProperties.subDict(mixture.phase2Name())
 );
-const dimensionedScalar rhoCp2("rhoCp2", rho2*Cp2);
+const dimensionedScalar rhoCp2("rhoCp2", rho20*Cp2);
 
 // Volumetric heat capacity of the mixture, rho Cp = sum alpha_i rho_i Cp_i
 volScalarField rhoCp
@@ -352,6 +391,15 @@ if (p_rgh.needReference())
         pRefValue - getRefCellValue(p, pRefCell)
     );
     p_rgh = p - rho*gh;
+}
+
+// The air's density at the pressure read (a restart: the one it left)
+if (airCompressible)
+{
+    #include "airDensity.H"
+    rho2.oldTime() = rho2;
+    rho = alpha1*rho1 + alpha2*rho2;
+    rho.oldTime() = rho;
 }
 
 // The SMC's compressibility at the start, for the first pressure equation (with

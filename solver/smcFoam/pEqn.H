@@ -111,10 +111,12 @@
     // Update the pressure BCs to ensure flux consistency
     constrainPressure(p_rgh, U, phiHbyA, rAtUf, MRF);
 
-    // Compressibility of the SMC (compressibleInterFoam's p_rghEqnComp1;
-    // the air is incompressible): (alpha1/rho1) D rho1/Dt with
-    // rho1 = rho1(p) of the compaction EOS, linearised in p_rgh
+    // Compressibility of the SMC (compressibleInterFoam's p_rghEqnComp1):
+    // (alpha1/rho1) D rho1/Dt with rho1 = rho1(p) of the compaction EOS,
+    // linearised in p_rgh; and of the air when it is compressible
+    // (p_rghEqnComp2, rho2 = rho20 (p + pAir)/pAir)
     tmp<fvScalarMatrix> p_rghEqnComp1;
+    tmp<fvScalarMatrix> p_rghEqnComp2;
     {
         #include "rhofs.H"
         p_rghEqnComp1 =
@@ -126,6 +128,19 @@
               - fvc::ddt(alpha1) - fvc::div(alphaPhiStep)
               + (alpha1*psi1/rho1)*correction(fvm::ddt(p_rgh))
             );
+        if (airCompressible)
+        {
+            const surfaceScalarField alphaPhi2("alphaPhi2", phi - alphaPhiStep);
+            p_rghEqnComp2 =
+                pos(alpha2)
+               *(
+                    (
+                        fvc::ddt(alpha2, rho2) + fvc::div(alphaPhi2*rho2f)
+                    )/rho2
+                  - fvc::ddt(alpha2) - fvc::div(alphaPhi2)
+                  + (alpha2*psi2/rho2)*correction(fvm::ddt(p_rgh))
+                );
+        }
     }
 
     while (pimple.correctNonOrthogonal())
@@ -136,6 +151,10 @@
         );
 
         fvScalarMatrix p_rghEqn(p_rghEqnComp1() + p_rghEqnIncomp);
+        if (p_rghEqnComp2.valid())
+        {
+            p_rghEqn += p_rghEqnComp2();
+        }
 
         p_rghEqn.setReference(pRefCell, getRefCellValue(p_rgh, pRefCell));
 
@@ -144,6 +163,10 @@
         if (pimple.finalNonOrthogonalIter())
         {
             dgdt = -alpha2*(p_rghEqnComp1() & p_rgh);
+            if (p_rghEqnComp2.valid())
+            {
+                dgdt += alpha1*(p_rghEqnComp2() & p_rgh);
+            }
 
             phi = phiHbyA + p_rghEqnIncomp.flux();
 
@@ -184,6 +207,10 @@
                *(A && symm(fvc::grad(U)))/3;
         }
         compaction.correct(pEOS, rho1, psi1);
+        if (airCompressible)
+        {
+            #include "airDensity.H"
+        }
         rho = alpha1*rho1 + alpha2*rho2;
     }
 

@@ -190,10 +190,12 @@ int main(int argc, char *argv[])
                 #include "alphaEqnSubCycle.H"
 
                 // Step-averaged SMC volume flux, recovered from the mass
-                // flux of the alpha sub-cycles (same rho1f as alphaEqn.H):
-                // rhoPhi = alphaPhi (rho1f - rho2) + phi rho2
-                alphaPhiStep =
-                    (rhoPhi - phi*rho2)/(fvc::interpolate(rho1) - rho2);
+                // flux of the alpha sub-cycles (the face densities of
+                // alphaEqn.H): rhoPhi = alphaPhi (rho1f - rho2f) + phi rho2f
+                {
+                    #include "rhofs.H"
+                    alphaPhiStep = (rhoPhi - phi*rho2f)/(rho1f - rho2f);
+                }
 
                 mixture.correct();
             }
