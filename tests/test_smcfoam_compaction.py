@@ -344,7 +344,8 @@ def test_the_paper_pi_press_follows_the_oned_model(tmp_path):
     assert np.any(q["mode"] == "force") and np.all(np.isfinite(q["F"]))
 
 
-def test_air_closed_in_by_the_paste_is_squeezed_by_boyles_law(tmp_path):
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_air_closed_in_by_the_paste_is_squeezed_by_boyles_law(tmp_path, ranks):
     """The full mold with a pocket of air inside the charge (4 columns by 2 layers of cells at
     mid-gap, 3.3 % of the volume; the vent shut by the paste), closing at 1 mm/s, the paste
     thin (eta = 360 Pa s) and frictionless so that the pressure is uniform: with compressible air
@@ -352,7 +353,8 @@ def test_air_closed_in_by_the_paste_is_squeezed_by_boyles_law(tmp_path):
     pocket's isothermal compression, V = m/rho1(p) + V_a0 p_atm/(p_atm + p), and the sensors
     and the force follow the p of that balance plus the compaction's (4/3) eta |hdot|/h
     (within 2 % + 1 kPa from 10 ms on; 0.44 bar at the end). Incompressible air would leave
-    all of it to the SMC: 1.18 bar."""
+    all of it to the SMC: 1.18 bar. On 2 ranks the ranks' boundary (x = 100 mm) cuts the
+    pocket in two: it is found closed in across them."""
     from scipy.optimize import brentq
 
     from foamsmc.foam.build import AIR, Mesh
@@ -363,7 +365,7 @@ def test_air_closed_in_by_the_paste_is_squeezed_by_boyles_law(tmp_path):
     overrides = [*PASTE, "material.viscosity.D1=720 Pa*s", "material.friction.lambda=0 Pa s/m",
                  "geometry.stack_length=200 mm",
                  "numerics.foam.vent_open_to_end=0", "numerics.foam.air=compressible",
-                 "output.max_time=100 ms"]
+                 "output.max_time=100 ms", f"numerics.foam.processors={ranks}"]
     case = load_case(CASE, overrides)
     build_case(case, d)
     prepare_case(d)

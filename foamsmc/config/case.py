@@ -251,6 +251,11 @@ class Bundles(Strict):
     # not bend over their crossings); a bundle bending between them, 48 EI/L^3, is 1e3 - 2e4
     # N/m (docs/bundles.md)
     contact_stiffness: Optional[Q("stiffness", gt=0)] = None
+    # the contact's projected Gauss-Seidel sweeps per step at most, and the over-relaxation
+    # of each pair's correction (1: Gauss-Seidel; 1.5 halves the overlap left on the laid
+    # 75 % stack at the same cost, docs/bundles.md)
+    contact_sweeps: int = pydantic.Field(default=20, ge=1, le=1000)
+    contact_over_relaxation: float = pydantic.Field(default=1.5, gt=0, lt=2)
 
     @pydantic.model_validator(mode="after")
     def _tags(self):

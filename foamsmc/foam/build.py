@@ -312,6 +312,8 @@ def _bundle_properties(case: Case, population) -> str:
         "contactThickness": ("// contactThickness  (2 bundleRadius)" if thickness is None else
                              f"contactThickness {num(thickness)};      // m: the card's "
                              "bundle_thickness, the stack laid this far apart"),
+        "contactSweeps": str(case.bundles.contact_sweeps),
+        "contactOverRelaxation": num(case.bundles.contact_over_relaxation),
         "contactStiffness": ("// contactStiffness  1e3;" if case.bundles.contact_stiffness is None
                              else f"contactStiffness  {num(case.bundles.contact_stiffness)};")})
 

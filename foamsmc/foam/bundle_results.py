@@ -22,7 +22,8 @@ from foamsmc.foam.pressdat import last_line_of_each_time
 #: What smcFoam writes per step (postProcessing/bundles.dat), in order.
 DAT_COLUMNS = ("t", "lengthError", "dragX", "dragY", "dragZ", "power", "reactionX",
                "reactionY", "reactionZ", "matrixSeconds", "bundleSeconds", "contacts",
-               "toleratedContacts", "deepContacts", "overlap", "contactForce", "lubricationForce")
+               "toleratedContacts", "deepContacts", "overlap", "contactForce", "lubricationForce",
+               "sweeps", "sweepResidual")
 
 
 def read_csv(path: str | Path, area: float) -> Bundles:
@@ -129,4 +130,8 @@ def post(case_dir: str | Path, case, press: dict[str, np.ndarray], out: Path) ->
                          f"at the end, {s['toleratedContacts'][-1]:.0f} of them by an initial "
                          f"overlap; {deep}the largest beyond it {s['overlap'].max():.2f} of the contact "
                          "thickness")
+            if "sweeps" in s:
+                lines.append(f"  contact sweeps            {s['sweeps'].mean():.1f} a step on average, "
+                             f"{s['sweeps'].max():.0f} at most; the last sweep's correction "
+                             f"{s['sweepResidual'].max():.3f} of the contact thickness at most")
     return lines

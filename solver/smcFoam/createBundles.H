@@ -6,7 +6,8 @@
 // bundles' contact (pairs touching, initial overlaps still tolerated, pairs
 // beyond them by more than 10 % of the contact thickness, the largest
 // overlap beyond them relative to it, sums of the normal and the lubrication
-// forces' magnitudes). A restart appends, as
+// forces' magnitudes, the sweeps and the last sweep's largest correction
+// relative to the contact thickness). A restart appends, as
 // to press.dat; the CPU seconds count from the restart.
 
 autoPtr<bundleCloud> bundles;
@@ -39,7 +40,8 @@ if (isFile(runTime.globalPath()/runTime.constant()/"bundleProperties"))
                 << "# t(s) lengthError dragX(N) dragY(N) dragZ(N) power(W)"
                 << " reactionX(N) reactionY(N) reactionZ(N)"
                 << " matrixSeconds bundleSeconds contacts toleratedContacts deepContacts overlap"
-                << " contactForce(N) lubricationForce(N)" << nl;
+                << " contactForce(N) lubricationForce(N) sweeps sweepResidual"
+                << nl;
         }
     }
 }

@@ -99,7 +99,8 @@ if (mag(rho10.value() - rho20.value()) < SMALL*rho10.value())
 // gauge pressure (0 at the vent) and pAir the ambient pressure at which it
 // has rho20 (airPressure, default 1e5 Pa): air the paste closes in (at the
 // vent, behind a folding front) is then squeezed by the press instead of
-// keeping its volume, as compressibleInterFoam's second phase
+// keeping its volume, as compressibleInterFoam's second phase (pEqn.H, only
+// where closed in: airClosedIn.H)
 const bool airCompressible
 (
     mixture.lookupOrDefault<bool>("airCompressible", false)
@@ -132,6 +133,23 @@ volScalarField rho2
     calculatedFvPatchScalarField::typeName
 );
 rho2.oldTime();
+
+// 1 where the compressible air is closed in by the paste (airClosedIn.H),
+// written for ParaView
+volScalarField airClosedIn
+(
+    IOobject
+    (
+        "airClosedIn",
+        runTime.timeName(),
+        mesh,
+        IOobject::NO_READ,
+        airCompressible ? IOobject::AUTO_WRITE : IOobject::NO_WRITE
+    ),
+    mesh,
+    dimensionedScalar(dimless, Zero),
+    zeroGradientFvPatchScalarField::typeName
+);
 
 // The SMC is compressible: its density follows the compaction EOS
 // (constant/compactionProperties) of its pressure.

@@ -22,9 +22,11 @@ if (bundles.valid())
     {
         Info<< ", contacts " << bundles->contacts() << " ("
             << bundles->toleratedContacts() << " initial overlaps tolerated; "
-            << bundles->deepContacts() << " beyond them by > 10 % of the contact thickness, at most "
+            << bundles->deepContacts()
+            << " beyond them by > 10 % of the contact thickness, at most "
             << bundles->maxOverlap() << "; " << bundles->contactPairs()
-            << " pairs, " << bundles->sweeps() << " sweeps; seconds finding "
+            << " pairs, " << bundles->sweeps() << " sweeps, residual "
+            << bundles->sweepResidual() << "; seconds finding "
             << bundles->contactSplit()[0] << ", lubrication "
             << bundles->contactSplit()[1] << ", sweeps "
             << bundles->contactSplit()[2] << ", statistics "
@@ -44,6 +46,7 @@ if (bundles.valid())
             << bundles->deepContacts() << ' '
             << bundles->maxOverlap() << ' '
             << bundles->contactForce() << ' ' << bundles->lubricationForce()
+            << ' ' << bundles->sweeps() << ' ' << bundles->sweepResidual()
             << endl;
     }
 

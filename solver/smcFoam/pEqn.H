@@ -113,8 +113,8 @@
 
     // Compressibility of the SMC (compressibleInterFoam's p_rghEqnComp1):
     // (alpha1/rho1) D rho1/Dt with rho1 = rho1(p) of the compaction EOS,
-    // linearised in p_rgh; and of the air when it is compressible
-    // (p_rghEqnComp2, rho2 = rho20 (p + pAir)/pAir)
+    // linearised in p_rgh; and of the compressible air where the paste has
+    // closed it in (p_rghEqnComp2, rho2 = rho20 (p + pAir)/pAir)
     tmp<fvScalarMatrix> p_rghEqnComp1;
     tmp<fvScalarMatrix> p_rghEqnComp2;
     {
@@ -130,9 +130,10 @@
             );
         if (airCompressible)
         {
+            #include "airClosedIn.H"
             const surfaceScalarField alphaPhi2("alphaPhi2", phi - alphaPhiStep);
             p_rghEqnComp2 =
-                pos(alpha2)
+                airClosedIn*pos(alpha2)
                *(
                     (
                         fvc::ddt(alpha2, rho2) + fvc::div(alphaPhi2*rho2f)

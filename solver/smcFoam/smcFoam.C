@@ -47,6 +47,7 @@ Description
 #include "moldForce.H"
 #include "gapCoupling.H"
 #include "mixedFvPatchFields.H"
+#include "regionSplit.H"
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif

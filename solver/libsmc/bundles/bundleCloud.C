@@ -735,11 +735,21 @@ void Foam::bundleCloud::touch
     contactSplit_[1] += timer.cpuTimeIncrement();
     for (label sweep = 0; sweep < contact.sweeps(); ++sweep)
     {
-        const scalar worst = contact.separate(x, segments_, m);
+        sweepResidual_ = contact.separate(x, segments_, m);
         keepBetweenMolds(x, molds);
         project(x);
         sweeps_ = sweep + 1;
-        if (worst < contact.tolerance()) break;
+        if (sweepResidual_ < contact.tolerance()) break;
+    }
+    // Over-relaxed sweeps overshoot a pair by up to omega - 1 of its
+    // correction: a last plain one takes each pair to its contact (an
+    // isolated pair exactly)
+    if (contact.overRelaxed())
+    {
+        sweepResidual_ = contact.separate(x, segments_, m, true);
+        keepBetweenMolds(x, molds);
+        project(x);
+        ++sweeps_;
     }
     contactSplit_[2] += timer.cpuTimeIncrement();
     contact.finish(x, segments_);
@@ -876,7 +886,8 @@ Foam::bundleCloud::bundleCloud(const fvMesh& mesh)
     reuses_(0),
     split_(scalar(0)),
     contactSplit_(scalar(0)),
-    sweeps_(0)
+    sweeps_(0),
+    sweepResidual_(0)
 {
     const word coupling(dict_.lookupOrDefault<word>("coupling", "twoWay"));
     if (coupling != "twoWay" && coupling != "oneWay")

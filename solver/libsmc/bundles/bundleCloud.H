@@ -206,10 +206,12 @@ class bundleCloud
         //  the lengths, contact, drag and reaction
         FixedList<scalar, 4> split_;
 
-        //- CPU seconds in contact (contactSplit()) and the last step's
-        //  sweeps
+        //- CPU seconds in contact (contactSplit()), the last step's sweeps
+        //  and its last sweep's largest correction (relative to the
+        //  contact thickness)
         FixedList<scalar, 4> contactSplit_;
         label sweeps_;
+        scalar sweepResidual_;
 
 
     // Private Member Functions
@@ -497,6 +499,13 @@ public:
         label sweeps() const
         {
             return sweeps_;
+        }
+
+        //- The last step's last sweep: its largest correction relative to
+        //  the contact thickness (below contactTolerance: converged)
+        scalar sweepResidual() const
+        {
+            return sweepResidual_;
         }
 
         //- Candidate pairs of the last step

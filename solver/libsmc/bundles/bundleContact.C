@@ -638,9 +638,12 @@ Foam::scalar Foam::bundleContact::separate
 (
     pointField& x,
     const List<labelPair>& segments,
-    const List<symmTensor>& m
+    const List<symmTensor>& m,
+    const bool plain
 )
 {
+    const scalar omega = plain ? 1 : omega_;
+
     // Pair by pair (projected Gauss-Seidel, the change over-relaxed by
     // omega): the change of the pair's impulse this step that leaves it the
     // overlap its impulse allows (none beyond the allowance when rigid),
@@ -661,7 +664,7 @@ Foam::scalar Foam::bundleContact::separate
         const scalar mob =
             c.n & (pointMobility(A, c.s, m) + pointMobility(B, c.t, m)) & c.n;
         const scalar change =
-            max(omega_*excess/(mob + compliance_), -impulse_[p]);
+            max(omega*excess/(mob + compliance_), -impulse_[p]);
         const scalar move = mag(change)*(mob + compliance_);
         if (move <= slack) return;
         worst = max(worst, move/D_);

@@ -262,13 +262,22 @@ public:
         void startSweeps(const scalar dt);
 
         //- One projected Gauss-Seidel sweep over the pairs' impulses,
-        //  moving x; returns the largest correction relative to 2R
+        //  moving x, each correction over-relaxed by contactOverRelaxation
+        //  (plain: by 1, the sweep that ends the step's over-relaxed ones);
+        //  returns the largest correction relative to D
         scalar separate
         (
             pointField& x,
             const List<labelPair>& segments,
-            const List<symmTensor>& m
+            const List<symmTensor>& m,
+            const bool plain = false
         );
+
+        //- Whether the sweeps are over-relaxed
+        bool overRelaxed() const
+        {
+            return omega_ != 1;
+        }
 
         //- The overlaps of the population at x are its allowances
         void tolerate(const pointField& x, const List<labelPair>& segments);
@@ -279,7 +288,7 @@ public:
             return pairs_.size();
         }
 
-        //- Sweeps per step at most, and the overlap (relative to 2R) they
+        //- Sweeps per step at most, and the overlap (relative to D) they
         //  stop at
         label sweeps() const
         {
