@@ -198,8 +198,9 @@ class Foam(Strict):
     # without (the incompressible SMC cannot be squeezed once the vent is shut)
     vent_open_to_end: Optional[float] = pydantic.Field(default=None, ge=0, lt=1)
     air_viscosity: Q("kinematic viscosity", gt=0) = 1e-3
-    # the air incompressible, or an isothermal ideal gas that the press squeezes where the
-    # paste closes it in (at the vent, behind a folding front; docs/foam.md)
+    # the air incompressible, or (experimental: the serial 75 % trial runs through, 2 ranks and
+    # the 25 % trial diverge after the fill) an isothermal ideal gas that the press squeezes
+    # where the paste closes it in (at the vent, behind a folding front; docs/foam.md)
     air: Literal["incompressible", "compressible"] = "incompressible"
 
     @pydantic.model_validator(mode="after")
