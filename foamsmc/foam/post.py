@@ -87,7 +87,9 @@ MAX_AIR_LEFT = 1e-3
 
 def air_left(case_dir: Path, case) -> tuple[float, float, float] | None:
     """The air in the tool at the last write time: its fraction of the tool's volume and the
-    x range (m) of the cells holding more than 1 % of it; None without a write time after 0.
+    x range (m) of the cells holding more than 1 % of it; None without a write time after 0,
+    or when the case's mesh is not the one case.yaml gives (a hand-refined blockMeshDict;
+    post warns of the edit).
 
     The squeeze scales every cell alike, so the first contact's block mesh weighs the cells."""
     from foamsmc.foam.build import Mesh
@@ -98,6 +100,8 @@ def air_left(case_dir: Path, case) -> tuple[float, float, float] | None:
     mesh = Mesh.from_case(case)
     volumes = mesh.volumes()
     alpha = np.clip(read_internal_field(case_dir / times[-1] / "alpha.smc", len(volumes)), 0, 1)
+    if alpha.shape != volumes.shape:
+        return None
     air = float(np.sum((1 - alpha) * volumes) / volumes.sum())
     x = mesh.cells()[0][:, 0][alpha < 0.99]
     return (air, float(x.min()), float(x.max())) if len(x) else (air, np.nan, np.nan)

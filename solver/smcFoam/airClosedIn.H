@@ -35,7 +35,7 @@
     const regionSplit regions(mesh, blocked);
 
     // regions with a cell at an open vent face (the vent condition's
-    // fixed-value fraction on U below 1)
+    // fixed-value fraction on U below 1: its cell below alphaClosed)
     boolList open(regions.nRegions(), false);
     const fvPatchVectorField& Uvent = U.boundaryField()[ventPatchi];
     if (isA<mixedFvPatchVectorField>(Uvent))
@@ -45,7 +45,7 @@
         const labelUList& cells = mesh.boundary()[ventPatchi].faceCells();
         forAll(cells, i)
         {
-            if (shut[i] < 1 && a[cells[i]] < full)
+            if (shut[i] < 1)
             {
                 open[regions[cells[i]]] = true;
             }

@@ -654,11 +654,7 @@ Foam::Pair<Foam::scalar> Foam::bundleCloud::moldRange() const
     // Between the molds (flat, the mesh's z range), half the contact
     // thickness away (a bundle radius unless contactThickness is given)
     const boundBox bb(mesh_.points(), true);
-    const scalar R = 0.5*dict_.lookupOrDefault<scalar>
-    (
-        "contactThickness",
-        2*dict_.lookupOrDefault<scalar>("bundleRadius", 0)
-    );
+    const scalar R = 0.5*bundleContact::thickness(dict_);
     return Pair<scalar>
     (
         min(bb.min().z() + R, bb.centre().z()),
@@ -733,23 +729,24 @@ void Foam::bundleCloud::touch
     contact.lubricate(x_, x, segments_, eta_, m, dt);
     contact.startSweeps(dt);
     contactSplit_[1] += timer.cpuTimeIncrement();
-    for (label sweep = 0; sweep < contact.sweeps(); ++sweep)
+    auto sweep = [&](const bool plain)
     {
-        sweepResidual_ = contact.separate(x, segments_, m);
+        sweepResidual_ = contact.separate(x, segments_, m, plain);
         keepBetweenMolds(x, molds);
         project(x);
-        sweeps_ = sweep + 1;
-        if (sweepResidual_ < contact.tolerance()) break;
-    }
+        ++sweeps_;
+    };
+    sweeps_ = 0;
+    do
+    {
+        sweep(false);
+    } while (sweeps_ < contact.sweeps() && sweepResidual_ >= contact.tolerance());
     // Over-relaxed sweeps overshoot a pair by up to omega - 1 of its
     // correction: a last plain one takes each pair to its contact (an
     // isolated pair exactly)
     if (contact.overRelaxed())
     {
-        sweepResidual_ = contact.separate(x, segments_, m, true);
-        keepBetweenMolds(x, molds);
-        project(x);
-        ++sweeps_;
+        sweep(true);
     }
     contactSplit_[2] += timer.cpuTimeIncrement();
     contact.finish(x, segments_);

@@ -198,12 +198,22 @@ void Foam::bundleContact::push
 }
 
 
+Foam::scalar Foam::bundleContact::thickness(const dictionary& dict)
+{
+    return dict.lookupOrDefault<scalar>
+    (
+        "contactThickness",
+        2*dict.lookupOrDefault<scalar>("bundleRadius", 0)
+    );
+}
+
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::bundleContact::bundleContact(const dictionary& dict, const scalar R)
 :
     R_(R),
-    D_(dict.lookupOrDefault<scalar>("contactThickness", 2*R)),
+    D_(thickness(dict)),
     stiffness_(dict.lookupOrDefault<scalar>("contactStiffness", 0)),
     lubrication_(dict.lookupOrDefault<bool>("lubrication", true)),
     range_(dict.lookupOrDefault<scalar>("lubricationRange", R)),

@@ -106,6 +106,10 @@ public:
         scalar d;
     };
 
+    //- The contact thickness D of bundleProperties (m): contactThickness,
+    //  else twice bundleRadius (the bundles' cylinders)
+    static scalar thickness(const dictionary& dict);
+
     //- Closest points of segments p0-p1 and q0-q1
     static closest between
     (
