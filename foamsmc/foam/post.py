@@ -141,8 +141,8 @@ def summary(data: dict[str, np.ndarray], case, case_dir: Path) -> str:
             if air[0] >= MAX_AIR_LEFT:
                 why = ("the press squeezes it (numerics.foam.air: compressible)"
                        if case.numerics.foam.air == "compressible" else
-                       "the incompressible air keeps its volume (numerics.foam.air: "
-                       "compressible squeezes it)")
+                       "the incompressible air keeps its volume (the experimental "
+                       "numerics.foam.air: compressible squeezes it)")
                 lines.append("  WARNING: the front reached the tool's end but the charge does not "
                              "fill the tool: the air the paste closed in (at the vent, behind a "
                              f"folding front) cannot leave; {why}")
