@@ -247,10 +247,12 @@ def test_two_way_bundles_stiffen_a_compacting_charge(compacting):
 
 
 def test_resumed_bundles_continue_the_coupling(tmp_path):
-    """A run with two-way bundles stopped at 5 ms and resumed is the uninterrupted run to 1e-6
+    """A run with two-way bundles stopped at 5 ms and resumed is the uninterrupted run to 1e-7
     in force, gap and sensor pressures, step for step: the last step's reaction comes back
     from <time>/bundleF etc. (without it the resumed run's first step has no bundle reaction:
-    1.8 % low at 10 ms), the solver's uncut time step from uniform/pressState."""
+    1.8 % low at 10 ms), the solver's uncut time step from uniform/pressState, the mixture
+    viscosity the mold friction first sees from <time>/mu (computed afresh from the
+    written velocity instead, the sensors were 6e-6 off)."""
     sets = ["bundles.seed=1", "bundles.contact=false", "numerics.foam.write_interval=5 ms"]
     whole, part = tmp_path / "whole", tmp_path / "part"
     build_case(load_case(CASE, [*sets, "output.max_time=10 ms"]), whole)
@@ -273,9 +275,7 @@ def test_resumed_bundles_continue_the_coupling(tmp_path):
     # the same steps (the solver's uncut step comes back from uniform/pressState: before, the
     # resumed run took other steps after the restart and its force was 1 % off)
     assert np.allclose(b["t"][-len(a["t"][late]):], a["t"][late], rtol=1e-9)
-    assert err["F"] < 1e-6 and err["h"] < 1e-9
-    # the sensors to 5e-6 (0.1 Pa of 0.18 bar at P5): some bundle state comes back rounded
-    assert max(v for k, v in err.items() if k.startswith("p_")) < 1e-5
+    assert max(err.values()) < 1e-7
     # bundles.dat keeps the steps before the restart, as press.dat does
     wb = read_dat(whole / "postProcessing" / "bundles.dat")
     pb = read_dat(part / "postProcessing" / "bundles.dat")

@@ -219,18 +219,19 @@ def case_dt(d: Path) -> float:
     return dictionary.number(d / "system/controlDict", "maxDeltaT")
 
 
-def test_a_run_resumed_from_a_write_time_is_the_same_run(tmp_path):
+@pytest.mark.parametrize("write_format", ["ascii", "binary"])
+def test_a_run_resumed_from_a_write_time_is_the_same_run(tmp_path, write_format):
     """A force-controlled run resumed from one of its write times (after the switch) on the
-    same rank count continues it to 1e-6 in force, sensor pressures and gap: every piece of
-    state comes back from the time folder (fields, psi.smc, fiberStress, the controller's
-    state in uniform/pressState, the solver's uncut step there too), the steps land on the
-    write times by themselves (Time's own adjustment counts them from the restart), so the
-    resumed run takes the same steps, and press.dat's lines after the restart time are
-    superseded by the resumed run's. The first two steps after the restart differ by up to
-    1.3e-6 (the issue's bound is 1e-6), the later ones by 3e-7 and less: the restart's fields
-    perturb the first outer iterations (not found yet which; binary fields made it 1.7e-5)."""
+    same rank count continues it to 1e-7 in force, sensor pressures and gap at every step,
+    whatever the fields' format: every piece of state comes back from the time folder
+    (fields, psi.smc, fiberStress, the mold friction's slip factors, the controller's state
+    in uniform/pressState, the solver's uncut step there too), the old-time fields are the
+    written ones (not made lazily from the fields moveMold.H scales to a new speed), the
+    steps land on the write times by themselves, so the resumed run takes the same steps,
+    and press.dat's lines after the restart time are superseded by the resumed run's.
+    (Before: 1.3e-6 in ascii, 1.7e-5 in binary, in the first two steps.)"""
     overrides = [*NO_FIBERS, "press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
-                 "output.max_time=60 ms"]
+                 "output.max_time=60 ms", f"numerics.foam.write_format={write_format}"]
     whole = tmp_path / "whole"
     build_case(tiny(*overrides), whole)
     run_case(whole, progress=False)
@@ -246,14 +247,10 @@ def test_a_run_resumed_from_a_write_time_is_the_same_run(tmp_path):
     late = a["t"] > 0.03 + 1e-9
     err = {k: np.abs(np.interp(a["t"][late], b["t"], b[k]) / a[k][late] - 1).max()
            for k in ["F", "h"] + [k for k in a if k.startswith("p_")]}
-    print("\nresumed at 30 ms against the uninterrupted run: "
+    print(f"\nresumed at 30 ms against the uninterrupted run ({write_format}): "
           + ", ".join(f"{k} {v:.1e}" for k, v in err.items()))
     assert len(b["t"]) == len(a["t"]) and np.allclose(b["t"], a["t"], rtol=1e-12)
-    assert max(err.values()) < 2e-6
-    later = a["t"] > 0.03 + 2.5 * case_dt(whole)
-    err_later = max(np.abs(np.interp(a["t"][later], b["t"], b[k]) / a[k][later] - 1).max()
-                    for k in ["F", "h"] + [k for k in a if k.startswith("p_")])
-    assert err_later < 5e-7
+    assert max(err.values()) < 1e-7
 
 
 def test_a_parallel_run_resumes_on_any_rank_count_and_decomposition(tmp_path):

@@ -234,15 +234,20 @@ volScalarField mu
         "mu",
         runTime.timeName(),
         mesh,
-        IOobject::NO_READ,
+        IOobject::READ_IF_PRESENT,
         IOobject::AUTO_WRITE
     ),
     mesh,
     dimensionedScalar(dimDynamicViscosity, Zero)
 );
-// (assigned, not constructed from mixture.mu(): that temporary is also
-// called mu and would take the name in the registry)
-mu = mixture.mu();
+// A restart reads the run's last mu: the mold friction's first evaluation
+// of a step (squeezeMesh.H, before the viscosity's update) is then the
+// uninterrupted run's. (Assigned, not constructed from mixture.mu(): that
+// temporary is also called mu and would take the name in the registry.)
+if (!mu.headerOk())
+{
+    mu = mixture.mu();
+}
 
 // The SMC's own viscosity eta (not alpha-weighted): the fiber stress
 // eta2 A4:D with eta2 = eta2Ratio eta is weighted once by the SMC fraction
@@ -259,6 +264,13 @@ volScalarField muSmc
     ),
     rho10*mixture.nuModel1().nu()
 );
+// Boundary viscosity from the wall cell (wallViscosity.H), read again
+// every time step
+bool wallViscosityFromCell
+(
+    pimple.dict().lookupOrDefault<word>("wallViscosity", "cell") == "cell"
+);
+#include "wallViscosity.H"
 
 // Mass flux
 surfaceScalarField rhoPhi
@@ -448,7 +460,17 @@ surfaceVectorField Uf
     fvc::interpolate(U)
 );
 
+// moveMold.H scales U, Uf and p_rgh to a new closing speed before the step's
+// first ddt: their old-time values must be stored by the time increment, not
+// made lazily from the scaled fields on first use (a restart's first step
+// would then start from another state than the uninterrupted run's)
+U.oldTime();
+Uf.oldTime();
+p_rgh.oldTime();
+p.oldTime();
+
 // 1/A of the momentum equation, kept for correctPhi after the mesh motion
+// (written: a restart's first correctPhi weighs the flux as the run did)
 tmp<volScalarField> rAU
 (
     new volScalarField
@@ -459,7 +481,7 @@ tmp<volScalarField> rAU
             runTime.timeName(),
             mesh,
             IOobject::READ_IF_PRESENT,
-            IOobject::NO_WRITE
+            IOobject::AUTO_WRITE
         ),
         mesh,
         dimensionedScalar("rAU", dimTime/dimDensity, 1)

@@ -93,12 +93,6 @@ int main(int argc, char *argv[])
         pimple.dict().lookupOrDefault("viscousTranspose", true)
     );
 
-    // Boundary viscosity from the wall cell (see updateProperties.H)
-    bool wallViscosityFromCell
-    (
-        pimple.dict().lookupOrDefault<word>("wallViscosity", "cell") == "cell"
-    );
-
     // The phase fraction in every outer iteration (interFoam), or only in
     // the first (see the time loop)
     bool alphaOuterCorrectors

@@ -66,6 +66,14 @@ if (smcMassCorrection && !compaction.incompressible())
     alpha2 = 1.0 - alpha1;
     rho = alpha1*rho1 + alpha2*rho2;
 
+    // the heat capacity and conductivity of this phase fraction (the next
+    // step's old-time rhoCp; a restart computes them from the written alpha)
+    {
+        const volScalarField limitedAlpha1(min(max(alpha1, scalar(0)), scalar(1)));
+        rhoCp = limitedAlpha1*(rho1*Cp1 - rhoCp2) + rhoCp2;
+        kappa = limitedAlpha1*(kappa1 - kappa2) + kappa2;
+    }
+
     Info<< "SMC mass: alpha1 changed by at most " << returnReduce(dAlpha, maxOp<scalar>())
         << ", rho1 off rho1(p) by at most " << returnReduce(dRho, maxOp<scalar>())
         << ", " << press.widthScale()*returnReduce(lost, sumOp<scalar>())

@@ -1311,8 +1311,11 @@ void Foam::bundleCloud::write() const
 
     mkDir(root/runTime.timeName());
     {
+        // every digit of a double: a restart's nodes are the uninterrupted
+        // run's (at 10 digits the node's motion of a step, ~1e-6 m, came
+        // back 1e-6 off and the sensors 5e-6)
         OFstream os(root/runTime.timeName()/name);
-        os.precision(10);
+        os.precision(17);
         os  << "bundle,node,x,y,z,sheet,tagged" << nl;
         for (label b = 0; b < size(); ++b)
         {

@@ -146,6 +146,13 @@ Foam::powerLawSlipFvPatchVectorField::powerLawSlipFvPatchVectorField
     Umold_(Zero)
 {
     checkCoeffs();
+
+    // The last evaluation's slip factor: the first shear snGrad() gives
+    // after a restart is the uninterrupted run's
+    if (dict.found("slipFactor"))
+    {
+        slipFactor_ = scalarField("slipFactor", dict, p.size());
+    }
     direction_ /= mag(direction_);
 
     // Not evaluated here: the fields it needs (mu, moldSpeed) are created by
@@ -298,7 +305,11 @@ void Foam::powerLawSlipFvPatchVectorField::updateCoeffs()
         {
             const vector g(sng[facei] - n[facei]*(n[facei] & sng[facei]));
             const scalar g2 = magSqr(g);
-            if (g2 > VSMALL)
+
+            // no shear beyond round-off (a face at free slip): no viscosity
+            const vector Ut(Urel[facei] - n[facei]*(n[facei] & Urel[facei]));
+            const scalar gRound = 1e-9*mag(Ut)*deltaCoeffs[facei];
+            if (g2 > sqr(gRound) + VSMALL)
             {
                 muF[facei] = max((sigmab[facei] & n[facei]) & g, 0)/g2;
             }
@@ -398,6 +409,7 @@ void Foam::powerLawSlipFvPatchVectorField::write(Ostream& os) const
     os.writeEntryIfDifferent<scalar>("slipFloor", 1e-3, slipFloor_);
     os.writeEntry("moving", moving_);
     os.writeEntryIfDifferent<vector>("direction", vector(0, 0, 1), direction_);
+    slipFactor_.writeEntry("slipFactor", os);
     writeEntry("value", os);
 }
 

@@ -57,6 +57,7 @@ Usage
         mu           | dynamic viscosity field              | no  | mu
         stress       | further stress field on the wall     | no  | fiberStress
         slipFloor    | floor of |u_s| relative to v0        | no  | 1e-3
+        slipFactor   | the last evaluation's f (restart)    | no  | 1
     \endtable
 
     \verbatim
