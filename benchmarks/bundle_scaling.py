@@ -1,4 +1,4 @@
-"""Cost of moving fiber bundles (libsmc bundleCloud) against their number, issue 6 §2/§5.
+"""Cost of moving fiber bundles (libsmc bundleCloud) against their number.
 
 The tests' tiny strip (40 x 6 cells, 150 mm x 50 mm x 4.5 mm stack), frozen planar elongation
 u = (eps x, 0, -eps z), the card's full bundle population of that stack cut down to n segments

@@ -147,10 +147,10 @@ _foamsmc_of_packages() {
 
 # Print "URI<TAB>Signed-By" of the system's Debian mirror for suite $1 (first
 # 'deb' entry serving that suite), read from the deb822 *.sources files and the
-# one-line sources.list / *.list files.
+# one-line sources.list / *.list files (of $FOAMSMC_APT_ETC, default /etc/apt).
 _foamsmc_of_mirror() {
-    local suite="$1" f
-    for f in /etc/apt/sources.list.d/*.sources; do
+    local suite="$1" f etc="${FOAMSMC_APT_ETC:-/etc/apt}"
+    for f in "$etc"/sources.list.d/*.sources; do
         [ -f "$f" ] || continue
         awk -v suite="$suite" '
             function flush() {
@@ -168,7 +168,7 @@ _foamsmc_of_mirror() {
               else if (key == "enabled") enabled = tolower($0) }
             END { if (!found) flush() }' "$f"
     done
-    for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
+    for f in "$etc"/sources.list "$etc"/sources.list.d/*.list; do
         [ -f "$f" ] || continue
         awk -v suite="$suite" '
             $1 == "deb" {

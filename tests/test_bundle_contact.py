@@ -1,4 +1,4 @@
-"""Bundle-bundle contact in libsmc's bundleContact (issue 6 §2), through smcBundleFlow in frozen
+"""Bundle-bundle contact in libsmc's bundleContact, through smcBundleFlow in frozen
 linear flows on the tiny strip's mesh (matrix viscosity 1 Pa s): two single-segment bundles
 that cross at right angles, one above the other.
 

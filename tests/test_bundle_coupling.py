@@ -1,4 +1,4 @@
-"""Bundles inside smcFoam (issue 6 §2): the drag's reaction on the matrix, on the tiny strip.
+"""Bundles inside smcFoam: the drag's reaction on the matrix, on the tiny strip.
 
 200 straight bundles of ten 2.5 mm segments lie along x in the frictionless Newtonian squeeze
 flow, which stretches them at D = -hdot/h. Held inextensible, each is a rigid rod in uniaxial

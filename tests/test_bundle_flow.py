@@ -1,4 +1,4 @@
-"""Bundle kinematics in libsmc's bundleCloud (issue 6 §4), through the smcBundleFlow utility in
+"""Bundle kinematics in libsmc's bundleCloud, through the smcBundleFlow utility in
 frozen linear flows on the tiny strip's mesh: a straight bundle in simple shear follows
 cot(phi) = cot(phi0) + gamma_dot t (model.md §5), a planar-isotropic population in planar
 elongation follows model.md §6.1, and every bundle keeps its length."""
@@ -174,7 +174,7 @@ def test_planar_elongation_population(elongation):
 
 def test_two_ranks_move_bundles_as_one(elongation):
     """Decomposed in two (the bundles cross the processor boundary as they stretch), the nodes
-    end where the serial run puts them, within 1 % of a segment (issue 6 §2)."""
+    end where the serial run puts them, within 1 % of a segment."""
     b, nodes, run = elongation
     serial, parallel = written(run("serial")), written(run("parallel", ranks=2))
     assert [t for t, _ in serial] == [t for t, _ in parallel] and len(serial) == 4

@@ -1,4 +1,4 @@
-"""A stack laid without interpenetration (foamsmc.bundles.laying; issue 20 §1, docs/bundles.md):
+"""A stack laid without interpenetration (foamsmc.bundles.laying; docs/bundles.md):
 no two segments of different bundles closer than the bundle thickness t by more than 1 % of it,
 checked by a distance computed here independently of the laying's; the plan view, the planar
 orientation, the fiber volume fraction, the sheets and the stack height kept; the drawn order at

@@ -1,4 +1,4 @@
-"""The initial bundle population (foamsmc.bundles.generation; model.md §5, issue 6 §1):
+"""The initial bundle population (foamsmc.bundles.generation; model.md §5):
 fiber volume, geometry, clipping at the stack edges, planar isotropy, sheets and tags,
 reproducibility, and build-case's files."""
 
@@ -93,7 +93,7 @@ def test_bundles_in_z_order(population):
 
 
 def test_full_population_of_the_75_percent_strip():
-    """Issue 6: about 41 000 bundles (of full length) in the 50 mm strip of the 75 % trial."""
+    """About 41 000 bundles (of full length) in the 50 mm strip of the 75 % trial."""
     b = generate(0.6, 0.05, 4.5e-3, **CARD, seed=1)
     full_equivalent = b.fiber_volume() / (CARD["area"] * CARD["bundle_length"])
     assert full_equivalent == pytest.approx(41400, rel=1e-3)

@@ -136,12 +136,32 @@ def test_a_moved_case_says_what_it_needs_and_cleans_back_to_as_built(built, tmp_
     assert (d / "0" / "T").is_file() and not (d / "0" / "alpha.smc").exists()
 
 
+@needs_openfoam
+def test_the_users_function_objects_join_the_case(built, tmp_path):
+    """system/userFunctions (optional) is included in controlDict's functions, as OpenFOAM
+    itself reads it (foamDictionary -expand); a case without it reads as before."""
+    import subprocess
+    d = tmp_path / "user"
+    shutil.copytree(built, d)
+    bare = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root")}
+    cmd = (f'source "{ROOT}/etc/bashrc" >/dev/null 2>&1; '
+           'foamDictionary -expand -entry functions system/controlDict')
+    r = subprocess.run(["bash", "-c", cmd], cwd=d, env=bare, capture_output=True, text=True)
+    assert r.returncode == 0 and "probes" not in r.stdout, r.stderr
+    (d / "system" / "userFunctions").write_text(
+        "probes { type probes; libs (\"libsampling.so\"); fields (p); "
+        "probeLocations ((0.01 0 0.001)); }\n")
+    r = subprocess.run(["bash", "-c", cmd], cwd=d, env=bare, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "probes" in r.stdout and "probeLocations" in r.stdout
+
+
 @pytest.mark.skipif(not (ROOT / "build" / "openfoam-src").is_dir(),
                     reason="the OpenFOAM source tree of etc/openfoam.sh is not unpacked")
 def test_setup_openfoam_in_a_shell_that_sourced_bashrc_has_wmake():
     """etc/bashrc puts smcFoam on PATH; setup_openfoam after it (what foamsmc run does
-    there) must still add wmake's folder: it used to skip both when the first was present,
-    and the solver's build check then failed (wmakeLnInclude: command not found)."""
+    there) must still add wmake's folder, or the solver's build check fails
+    (wmakeLnInclude: command not found)."""
     import subprocess
     bare = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/root")}
     cmd = ('source etc/bashrc && source etc/openfoam.sh && setup_openfoam >/dev/null '
@@ -647,3 +667,44 @@ def test_templates_are_package_data():
     missing = [f for f in files if not any(fnmatch.fnmatch(f, pat) and f.count("/") == pat.count("/")
                                            for pat in patterns)]
     assert not missing, missing
+
+
+def test_the_progress_bar_expects_the_end_from_the_oned_switch(tmp_path):
+    """The run's progress bar expects the end at the 1D model's switch of the same case plus
+    endAfterSwitch, not at endTime; a case the 1D model cannot run keeps endTime."""
+    from foamsmc.foam.run import expected_end
+    from foamsmc.oned import run as oned_run
+    switching = load_case(CASE, [*COARSE, "press.max_force=44.9 kN"])
+    d = build_case(switching, tmp_path / "switching")
+    t_switch = oned_run(switching, progress=False).t_switch
+    assert t_switch is not None
+    assert expected_end(d, 60.0, 0.5) == pytest.approx(t_switch + 0.5, rel=1e-6)
+    assert expected_end(d, 0.2, 0.5) == 0.2                     # never beyond endTime
+    (d / "case.yaml").write_text("geometry: [not a case]\n")
+    assert expected_end(d, 60.0, 0.5) == 60.0
+
+
+@pytest.mark.parametrize("sources, expected", [
+    ({"sources.list.d/debian.sources":
+      "Types: deb\nURIs: http://mirror.example/debian\nSuites: bookworm bookworm-updates\n"
+      "Components: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n"},
+     "http://mirror.example/debian\t/usr/share/keyrings/debian-archive-keyring.gpg"),
+    ({"sources.list": "# a comment\ndeb [arch=amd64 signed-by=/k.gpg] http://m.example/d bookworm main\n"},
+     "http://m.example/d\t/k.gpg"),
+    ({"sources.list": "deb http://m.example/d bullseye main\n"}, ""),      # another suite
+    ({}, ""),
+])
+def test_the_openfoam_source_comes_from_the_systems_own_mirror(tmp_path, sources, expected):
+    """etc/openfoam.sh takes the Debian mirror for the openfoam source package from the
+    system's apt configuration (deb822 or one-line), never from a host of its own; with none,
+    setup_openfoam stops and says to set FOAMSMC_DEBSRC_URI."""
+    import subprocess
+    for name, text in sources.items():
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text(text)
+    r = subprocess.run(["bash", "-c", f'source "{ROOT}/etc/openfoam.sh" && '
+                        '_foamsmc_of_mirror bookworm'], capture_output=True, text=True,
+                       env={**os.environ, "FOAMSMC_APT_ETC": str(tmp_path)})
+    assert r.returncode == 0 and r.stdout.strip("\n") == expected
+    text = (ROOT / "etc" / "openfoam.sh").read_text()
+    assert "set FOAMSMC_DEBSRC_URI" in text and "deb.debian.org" not in text

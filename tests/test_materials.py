@@ -7,7 +7,7 @@ from foamsmc.materials import compaction, friction, viscosity
 
 
 def test_cross_wlf_reproduces_the_papers_curve(card, data_dir):
-    """Physics notes 1.1: the paper's parameters give its plotted fit within 0.8 %."""
+    """model.md §1.1: the paper's parameters give its plotted fit within 0.8 %."""
     from foamsmc.tables import read_csv
     c = read_csv(data_dir / "viscosity_paste_paper_fit.csv")
     eta = card.viscosity(c["shear_rate_1_per_s"], c["temperature_C"] + 273.15)
@@ -126,7 +126,7 @@ class TestFriction:
 
     @pytest.mark.parametrize("a", [1e2, 1e5, 1e8])
     def test_wall_slip_newton_balances_the_face(self, a):
-        """Physics notes 4: lambda_eff(u_s) u_s = (eta/delta)(u_c - u_s), one root in [0, u_c]."""
+        """model.md §1.3: lambda_eff(u_s) u_s = (eta/delta)(u_c - u_s), one root in [0, u_c]."""
         uc = np.array([1e-5, 1e-3, 5e-2])
         us = friction.wall_slip_speed(uc, a, self.lam, self.m, self.v0)
         lhs = friction.effective_coefficient(us, self.lam, self.m, self.v0) * us

@@ -30,7 +30,7 @@ def squeeze(*overrides, until="0.5 s", cells=40):
 
 
 def test_newtonian_frictionless_squeeze_force():
-    """Physics notes 6.2 without fibers: F = 4 eta |hdot| X W / h."""
+    """model.md §6.2 without fibers: F = 4 eta |hdot| X W / h."""
     r = squeeze("material.viscosity.D1=20 kPa s", "material.friction.lambda=0 Pa s/m",
                 "material.fibers.volume_fraction=1e-9")
     eta, W = 10e3, 0.45
@@ -66,7 +66,7 @@ def test_squeeze_with_fiber_stress_and_orientation():
 
 
 def test_friction_dominated_plug_flow():
-    """Physics notes 6.3: pressure profile and force of friction-dominated plug flow."""
+    """model.md §6.3: pressure profile and force of friction-dominated plug flow."""
     r = squeeze("material.viscosity.D1=1 Pa s", "material.fibers.volume_fraction=1e-9",
                 until="0.3 s", cells=80)
     fr = r.case.material.friction
@@ -85,7 +85,7 @@ def test_friction_dominated_plug_flow():
 
 
 def test_compaction_at_full_coverage_follows_the_eos():
-    """Physics notes 6.4: at 100 % coverage the mold pressure is the EOS of ln(h/h0)."""
+    """model.md §6.4: at 100 % coverage the mold pressure is the EOS of ln(h/h0)."""
     r = run(load_case("cases/compaction_100.yaml", ["numerics.oned.cells=20"]), progress=False)
     c = r.case
     h0 = c.geometry.stack_height
@@ -125,9 +125,8 @@ def test_press_rheometer_75_switches_fills_and_reaches_nominal_pressure(pr75):
 def test_press_rheometer_75_with_the_thickness_averaged_viscosity():
     """viscosity_average: viscosity (the mean of eta0(T(z)), ~5 times eta0 of the mean T in the
     cold core): the stiffer charge overshoots F_max within the step that reaches it and, after
-    the switch, may push back harder than F_max with the mold standing. The model used to stop
-    there (Newton failing on the millisecond step cut to land on F_max; then the secant stuck
-    at a closing speed of 1e-99 m/s); now the overshooting step is the switch, the press holds
+    the switch, may push back harder than F_max with the mold standing: the overshooting step
+    is the switch (not a millisecond step cut to land on F_max), the press holds
     the gap for a period where no speed gives F_max, and the trial ends at nominal pressure."""
     r = run(case("numerics.oned.viscosity_average=viscosity"), progress=False)
     F_max = r.case.press.max_force

@@ -116,7 +116,7 @@ def test_closure_limits():
 
 
 def test_planar_state_preservation():
-    # Physics notes 1.4: IBOF gives A_xxzz ~ 2.7e-4, A_zzzz ~ -1.9e-4 at A_xx = 0.95.
+    # model.md §1.4: IBOF gives A_xxzz ~ 2.7e-4, A_zzzz ~ -1.9e-4 at A_xx = 0.95.
     A = np.diag([0.95, 0.05, 0.0])
     A4 = closures.ibof(A)
     print(f"\nIBOF at A_xx=0.95, A_zz=0: A_xxzz={A4[0, 0, 2, 2]:.3e}, A_zzzz={A4[2, 2, 2, 2]:.3e}")

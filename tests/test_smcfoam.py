@@ -84,7 +84,7 @@ def rows(path: Path) -> dict[str, np.ndarray]:
 
 
 def friction_exact(case, h, hdot, x):
-    """Physics notes 6.3 plus the uniform viscous part 4 eta |hdot|/h of plug flow: mold
+    """model.md §6.3 plus the uniform viscous part 4 eta |hdot|/h of plug flow: mold
     pressure at x (Pa) and force on the tool (N) at gap h, front X = X0 h0/h."""
     g, fr = case.geometry, case.material.friction
     lam, m, v0 = fr.lambda_, fr.m, fr.v0
@@ -98,7 +98,7 @@ def friction_exact(case, h, hdot, x):
 
 
 def test_newtonian_frictionless_squeeze(frictionless_run):
-    """Physics notes 6.2: F = 4 eta |hdot| X W / h with X = X0 h0/h, and the mold pressure
+    """model.md §6.2: F = 4 eta |hdot| X W / h with X = X0 h0/h, and the mold pressure
     4 eta |hdot|/h everywhere under the stack; the SMC mass stays in the domain."""
     case = load_case(frictionless_run / "case.yaml")
     g = case.geometry
@@ -119,7 +119,7 @@ def test_newtonian_frictionless_squeeze(frictionless_run):
 
 
 def test_friction_dominated_pressure_profile(friction_run):
-    """Physics notes 6.3 (lambda = 3 MN s/m^3, m = 0.6: the viscous part is 0.3 %): the
+    """model.md §6.3 (lambda = 3 MN s/m^3, m = 0.6: the viscous part is 0.3 %): the
     sensor pressures along the stack within 5 % of the exact profile's peak, the force
     within 3 %."""
     case = load_case(friction_run / "case.yaml")
@@ -228,8 +228,7 @@ def test_a_run_resumed_from_a_write_time_is_the_same_run(tmp_path, write_format)
     in uniform/pressState, the solver's uncut step there too), the old-time fields are the
     written ones (not made lazily from the fields moveMold.H scales to a new speed), the
     steps land on the write times by themselves, so the resumed run takes the same steps,
-    and press.dat's lines after the restart time are superseded by the resumed run's.
-    (Before: 1.3e-6 in ascii, 1.7e-5 in binary, in the first two steps.)"""
+    and press.dat's lines after the restart time are superseded by the resumed run's."""
     overrides = [*NO_FIBERS, "press.max_force=44.9 kN", "numerics.foam.write_interval=10 ms",
                  "output.max_time=60 ms", f"numerics.foam.write_format={write_format}"]
     whole = tmp_path / "whole"
@@ -328,11 +327,11 @@ def test_binary_fields_are_read_like_ascii(elongation_run, tmp_path):
 
 
 def test_planar_elongation_orientation(elongation_run):
-    """Physics notes 6.1 in smcFoam: the frictionless squeeze stretches every SMC element by
+    """model.md §6.1 in smcFoam: the frictionless squeeze stretches every SMC element by
     a = h0/h in x and not in y, so that planar isotropic fibers reach A_xx = a/(a + 1) (exact,
     closure-free). The SMC-average A_xx against the exact value, against Python's IBOF
     integration of the same stretching (foamsmc.orientation.jeffery) and against the 1D model
-    of the same case: within 0.01 (the issue) -- measured within about 1e-3."""
+    of the same case: within 0.01 (the target) -- measured within about 1e-3."""
     from foamsmc.oned import run
     from foamsmc.orientation import jeffery
 
@@ -399,7 +398,7 @@ def fiber_squeeze(tmp_path, max_delta_t: str):
 
 
 def test_squeeze_with_fiber_stress_and_time_step_convergence(tmp_path):
-    """Physics notes 6.2 with the fiber stress at the card's eta2/eta ~ 2490 (the force ~235
+    """model.md §6.2 with the fiber stress at the card's eta2/eta ~ 2490 (the force ~235
     times the paste's alone): within 3 % at every step, stable, and the same answer as the
     time step halves (the explicit fiber stress and orientation converge in time: what is
     left, ~1 %, is the mesh's, the same at both steps)."""
@@ -543,7 +542,7 @@ def test_through_gap_profile_of_the_navier_slip_squeeze(tmp_path):
 
 
 def friction_lubrication(case, h, hdot, x, eta_shear):
-    """Physics notes 6.3 without the plug-flow assumption: lubrication flow across the gap
+    """model.md §6.3 without the plug-flow assumption: lubrication flow across the gap
     with shear viscosity eta_shear and the power-law friction at the molds. At each x the
     mean speed is u = |hdot| x/h and the profile u_s + 1.5 (u - u_s)(1 - 4 zeta^2), so the
     wall shear 6 eta_shear (u - u_s)/h balances the friction lambda v0^(1-m) u_s^m (solved
@@ -574,7 +573,7 @@ def friction_lubrication(case, h, hdot, x, eta_shear):
 
 
 def test_friction_holds_the_whole_wall_traction_with_the_fiber_stress(tmp_path):
-    """Physics notes 6.3 with the card's fiber stress (eta2/eta ~ 2490) and fibers aligned
+    """model.md §6.3 with the card's fiber stress (eta2/eta ~ 2490) and fibers aligned
     along the flow (A = diag(0.95, 0.05, 0), IBOF A_xzxz = 2.7e-4): the friction law holds
     for the SMC's whole traction on the mold, viscous and fiber stress. The mold pressure is
     then the friction profile of lubrication flow with the shear viscosity

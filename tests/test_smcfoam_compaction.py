@@ -1,7 +1,7 @@
-"""smcFoam's compressible SMC (issue 5 §1) against exact solutions on the tiny strip: the card's
+"""smcFoam's compressible SMC against exact solutions on the tiny strip: the card's
 compaction EOS, Newtonian isothermal paste (eta = D1/2), no fiber stress.
 
-- Physics notes 6.4, the charge filling the whole mold: the mold pressure is
+- model.md §6.4, the charge filling the whole mold: the mold pressure is
   p_EOS(ln(h/h0)) + (4/3) eta |hdot|/h everywhere, and no SMC leaves.
 - A frictionless strip that compacts while it spreads. Uniform in x: with sigma_xx = 0 at the
   free front, -p + (2/3) eta (2 D_xx - D_zz) = 0, so D_xx = 3p/(4 eta) + D_zz/2 with
@@ -42,7 +42,7 @@ def run(d: Path, *overrides):
 
 
 def test_full_mold_compaction_follows_the_eos(tmp_path):
-    """Physics notes 6.4: the sensors read p_EOS(ln(h/h0)) + (4/3) eta |hdot|/h within 2 %
+    """model.md §6.4: the sensors read p_EOS(ln(h/h0)) + (4/3) eta |hdot|/h within 2 %
     once the flow has started from rest (after 2 ms, 4 % of the run), and the SMC's mass
     stays."""
     case, p = run(tmp_path / "full", "geometry.stack_length=200 mm",

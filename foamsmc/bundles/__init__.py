@@ -1,4 +1,4 @@
-"""Fiber bundles resolved one by one (model.md §5; issue 6).
+"""Fiber bundles resolved one by one (model.md §5).
 
 - :mod:`.generation`: the initial population of a stack (build-case writes it into the case:
   constant/bundles.csv and bundles.vtu)

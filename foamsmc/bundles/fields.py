@@ -1,4 +1,4 @@
-"""Fields of the bundles on a mesh (issue 6 §3): per cell, the length-weighted orientation
+"""Fields of the bundles on a mesh: per cell, the length-weighted orientation
 tensor A = sum l_s p p / sum l_s of the segments whose midpoints lie in the cell, and the
 fiber volume fraction A_b sum l_s / V_cell.  Cells without a segment get A = 0."""
 

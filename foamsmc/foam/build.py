@@ -423,8 +423,8 @@ def render(case: Case) -> dict[str, str]:
         "pRelaxation": num(f.pressure_relaxation),
         "viscosityRelaxation": num(f.viscosity_relaxation),
         # compacting, the SMC's phase fraction in every outer iteration: once per step its
-        # compaction source lags the pressure and the SMC's mass drifts (0.7 % over the 75 %
-        # trial); incompressible, once per step is 25 % faster and changes nothing
+        # compaction source lags the pressure and the SMC's mass drifts (docs/foam.md,
+        # Compaction); incompressible, once per step is cheaper and changes nothing
         "alphaOuter": "yes" if f.compaction else "no",
         "boxMin": vec([-c for c in margin]),
         "boxMax": vec((g.stack_length, margin[1], 2 * margin[2])),
@@ -508,7 +508,7 @@ def build_case(case: Case, outdir: str | Path, overwrite: bool = False) -> Path:
             stored = case.model_copy(update={"fibers": case.fibers.model_copy(
                 update={"initial_orientation": ORIENTATION_FILE})})
         write_case(stored, tmp / "case.yaml")
-        if case.bundles is not None:             # the initial bundles (issue 6)
+        if case.bundles is not None:             # the initial bundles
             from foamsmc.bundles import generation
             population = generation.from_case(case)
             thickness = case.material.fibers.bundle_thickness

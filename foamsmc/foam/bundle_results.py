@@ -1,4 +1,4 @@
-"""The bundles of an smcFoam run (issue 6 §3), for `foamsmc post`.
+"""The bundles of an smcFoam run, for `foamsmc post`.
 
 smcFoam writes ``<time>/bundles.csv`` at its write times and one line per step to
 ``postProcessing/bundles.dat`` (docs/bundles.md).  From them: the length-weighted orientation

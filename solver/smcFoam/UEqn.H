@@ -104,11 +104,7 @@
     // beta = K dt/eta, K = rho1/psi1 (PIMPLE entry compactionRelaxation, yes).
     {
         const word name(U.select(pimple.finalInnerIter()));
-        const word relaxation
-        (
-            pimple.dict().lookupOrDefault<word>("relaxation", "gap")
-        );
-        if (relaxation == "openfoam")
+        if (relaxationForm == "openfoam")
         {
             UEqn.relax();
         }
@@ -117,14 +113,14 @@
             const scalar factor = mesh.equationRelaxationFactor(name);
             scalarField& D = UEqn.diag();
             scalarField Drelax(pasteOnly ? Dpaste : D);
-            if (relaxation == "gap")
+            if (relaxationForm == "gap")
             {
                 Drelax -= pasteOnly ? gapPaste : gapCoupling(UEqn)();
                 Drelax = max(Drelax, 0.0);
             }
 
             scalarField f(D.size(), factor);
-            if (pimple.dict().lookupOrDefault("compactionRelaxation", true))
+            if (compactionRelaxation)
             {
                 const scalar dt = runTime.deltaTValue();
                 forAll(f, celli)

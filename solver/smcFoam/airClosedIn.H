@@ -3,8 +3,8 @@
 // cells, that reach no open face of the vent. Only there the air's
 // compressibility enters the pressure equation: air still open to the vent
 // leaves by it at the ambient pressure, and its compressibility there only
-// softens the outer iterations at the front (the 25 % trial diverged with
-// it; docs/foam.md, Air closed in by the paste)
+// softens the outer iterations at the front (docs/foam.md, Air closed in by
+// the paste)
 {
     const scalar full = 1 - 1e-6;
     const scalarField& a = alpha1.primitiveField();

@@ -1,6 +1,7 @@
 // smcFoam fields. Order matters: the boundary conditions and the viscosity
 // model look up moldSpeed, T, mu and kappa from the registry.
 
+#include "createSmcControls.H"
 #include "createRDeltaT.H"
 
 if (LTS)
@@ -263,12 +264,6 @@ volScalarField muSmc
         IOobject::NO_WRITE
     ),
     rho10*mixture.nuModel1().nu()
-);
-// Boundary viscosity from the wall cell (wallViscosity.H), read again
-// every time step
-bool wallViscosityFromCell
-(
-    pimple.dict().lookupOrDefault<word>("wallViscosity", "cell") == "cell"
 );
 #include "wallViscosity.H"
 

@@ -3,8 +3,6 @@
 // speed beyond maxVelocity (PIMPLE entry, default 1e3 m/s, far beyond any
 // molding flow; compactionEOS checks the pressure the same way)
 {
-    const scalar maxVelocity =
-        pimple.dict().lookupOrDefault<scalar>("maxVelocity", 1e3);
     const scalarField magU(mag(U.primitiveField()));
     label worst = -1;
     scalar largest = 0;

@@ -15,7 +15,7 @@ const bool ventOpen =
     gMax(1 - alpha1.boundaryField()[ventPatchi].patchInternalField()()) > 0.5;
 if
 (
-    pimple.dict().lookupOrDefault("initialisePotentialFlow", true)
+    initialisePotentialFlow
  && gMax(mag(U.primitiveField())()) == 0
  && ventOpen
 )

@@ -14,7 +14,7 @@ hStart = h;
     if
     (
         hdotOld != 0 && hdot != hdotOld
-     && pimple.dict().lookupOrDefault("scaleFlowWithSpeed", true)
+     && scaleFlowWithSpeed
     )
     {
         const scalar r = hdot/hdotOld;

@@ -19,24 +19,12 @@
 
     if (pimple.consistent())
     {
-        const dictionary& pimpleDict = pimple.dict();
-        const word coupling
-        (
-            pimpleDict.lookupOrDefault<word>("consistentCoupling", "gap")
-        );
-        const scalar maxRatio =
-            pimpleDict.lookupOrDefault<scalar>
-            (
-                "maxRAtURatio",
-                coupling == "all" ? 10 : 1000
-            );
-
         tmp<volScalarField> tH1;
-        if (coupling == "all")
+        if (consistentCoupling == "all")
         {
             tH1 = UEqn.H1();
         }
-        else if (coupling == "gap")
+        else
         {
             tH1 = volScalarField::New
             (
@@ -54,14 +42,8 @@
             H1 /= mesh.V().field();
             tH1.ref().correctBoundaryConditions();
         }
-        else
-        {
-            FatalIOErrorInFunction(pimpleDict)
-                << "consistentCoupling " << coupling
-                << ": expected gap or all" << exit(FatalIOError);
-        }
 
-        rAtU = 1.0/max(1.0/rAU() - tH1, 1.0/(maxRatio*rAU()));
+        rAtU = 1.0/max(1.0/rAU() - tH1, 1.0/(maxRAtURatio*rAU()));
     }
 
     surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU()));

@@ -10,7 +10,7 @@ if (press.constrained() && pimple.forceConverged() && !pimple.finalIter())
 
     if (hdotNew != hdot)
     {
-        if (pimple.dict().lookupOrDefault("scaleFlowWithSpeed", true))
+        if (scaleFlowWithSpeed)
         {
             const scalar r = hdotNew/hdot;
             U.primitiveFieldRef() *= r;

@@ -82,36 +82,6 @@ int main(int argc, char *argv[])
     pressPimpleControl pimple(mesh);
     #include "createTimeControls.H"
 
-    bool correctPhi
-    (
-        pimple.dict().lookupOrDefault("correctPhi", true)
-    );
-
-    // The explicit part div(mu dev2(T(grad(U)))) of the viscous stress
-    bool viscousTranspose
-    (
-        pimple.dict().lookupOrDefault("viscousTranspose", true)
-    );
-
-    // The phase fraction in every outer iteration (interFoam), or only in
-    // the first (see the time loop)
-    bool alphaOuterCorrectors
-    (
-        pimple.dict().lookupOrDefault("alphaOuterCorrectors", true)
-    );
-
-    // The SMC's mass kept to its conservative balance after the outer
-    // iterations (smcMassEqn.H)
-    bool smcMassCorrection
-    (
-        pimple.dict().lookupOrDefault("smcMassCorrection", true)
-    );
-
-    bool checkMeshCourantNo
-    (
-        pimple.dict().lookupOrDefault("checkMeshCourantNo", false)
-    );
-
     #include "createFields.H"
     #include "createOrientation.H"
     #include "createAlphaFluxes.H"
@@ -139,22 +109,7 @@ int main(int argc, char *argv[])
     {
         #include "readTimeControls.H"
 
-        correctPhi = pimple.dict().lookupOrDefault("correctPhi", correctPhi);
-        viscousTranspose =
-            pimple.dict().lookupOrDefault("viscousTranspose", true);
-        wallViscosityFromCell =
-            pimple.dict().lookupOrDefault<word>("wallViscosity", "cell")
-         == "cell";
-        alphaOuterCorrectors =
-            pimple.dict().lookupOrDefault("alphaOuterCorrectors", true);
-        smcMassCorrection =
-            pimple.dict().lookupOrDefault("smcMassCorrection", true);
-        checkMeshCourantNo =
-            pimple.dict().lookupOrDefault
-            (
-                "checkMeshCourantNo",
-                checkMeshCourantNo
-            );
+        #include "readSmcControls.H"
 
         #include "CourantNo.H"
         #include "alphaCourantNo.H"

@@ -15,7 +15,7 @@
     const scalar muRelax =
         pimple.firstIter()
       ? 1
-      : pimple.dict().lookupOrDefault<scalar>("viscosityRelaxation", 1);
+      : viscosityRelaxation;
     auto update = [muRelax](volScalarField& f, const tmp<volScalarField>& fNew)
     {
         if (muRelax < 1)

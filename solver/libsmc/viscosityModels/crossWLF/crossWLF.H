@@ -6,8 +6,8 @@ Class
     Foam::viscosityModels::crossWLF
 
 Description
-    Cross-WLF-like viscosity of the SMC paste (Meyer et al. 2022, physics
-    notes 1.1; foamsmc/materials/viscosity.py:cross_wlf):
+    Cross-WLF-like viscosity of the SMC paste (Meyer et al. 2022,
+    docs/model.md §1.1; foamsmc/materials/viscosity.py:cross_wlf):
 
         eta(sr, T) = eta0(T)/(1 + (sr/shearRate0)^(1 - n)),
         eta0(T)    = D1 exp(-alpha1 (T - Tstar)/(alpha2 + T - Tstar)),
