@@ -161,6 +161,9 @@ def test_timeseries_columns(pr75, tmp_path):
     back = output.read_timeseries(tmp_path / "timeseries.csv")         # read back by key
     assert back["F"] == pytest.approx(fr["F"], abs=1e-4) and list(back["mode"]) == list(fr["mode"])
     assert "switch to force control" in output.summary(pr75)
+    profiles = (tmp_path / "profiles.csv").read_text().splitlines()[0].split(",")
+    assert profiles == ["t_rel_requested_s", "t_rel_s", "x_mm", "rho_kg_per_m3", "v_mm_per_s",
+                        "p_mold_bar", "Axx"]
 
 
 def test_convergence_halving_grid_and_time_step():

@@ -89,7 +89,8 @@ def write(result: Result, outdir: str | Path, wall_time: float | None = None) ->
             prow.append([f"{want:g}", f"{r.t - t0:.6f}", f"{units.to(r.x[j], 'mm'):.4f}",
                          f"{r.rho[j]:.3f}", f"{units.to(r.v[j], 'mm/s'):.5f}",
                          f"{units.to(r.mold_pressure[j], 'bar'):.5f}", f"{r.Axx[j]:.6f}"])
-    write_csv(outdir / "profiles.csv", ["t_rel_requested", "t_rel", "x", "rho", "v", "p_mold", "Axx"], prow)
+    write_csv(outdir / "profiles.csv", ["t_rel_requested_s", "t_rel_s", "x_mm", "rho_kg_per_m3",
+                                        "v_mm_per_s", "p_mold_bar", "Axx"], prow)
     from foamsmc import plots
     plots.save(plots.results_figure([(result.case.name + " (1D)", fr)], result.case),
                outdir / "results.png")
