@@ -47,10 +47,10 @@ def main(out: Path) -> None:
             cell = [r.get(key) or "" for r in (three, one)]
             return " / ".join(f"{float(c):{fmt}}" if c else "—" for c in cell)
 
-        rms = ", ".join(f"{float(three[f'RMS dp_{s}']):.1f}" for s in SENSORS)
+        rms = ", ".join(f"{float(three[f'RMS dp_{s} (bar)']):.1f}" for s in SENSORS)
         print(f"| {T} °C | {sensitivity} | {pair('switch (s after contact)')} | "
               f"{pair('fill (s after switch)', '.2f')} | {pair('peak force (kN)', '.0f')} | "
-              f"{float(three['RMS dF']):.0f} | {rms} | {pair('final Axx')} |", flush=True)
+              f"{float(three['RMS dF (kN)']):.0f} | {rms} | {pair('final Axx')} |", flush=True)
 
 
 if __name__ == "__main__":

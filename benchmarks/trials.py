@@ -74,7 +74,7 @@ def main() -> None:
 
             def pair(key):
                 return f"{num(smc.get(key, ''))} / {num(oned.get(key, ''))}"
-            dp = ", ".join(num(smc.get(f"RMS dp_{s}", "")) for s in SENSORS)
+            dp = ", ".join(num(smc.get(f"RMS dp_{s} (bar)", "")) for s in SENSORS)
             print(f"| {trial} | {name} | {pair('switch (s after contact)')} | "
                   f"{pair('fill (s after switch)')} | {r['hold']} | {dp} | {pair('final Axx')} |")
 

@@ -8,7 +8,8 @@ from pathlib import Path
 
 from foamsmc import __version__, units
 from foamsmc.errors import InputError
-from foamsmc.outputs import Outputs
+from foamsmc.outputs import Outputs, check_location
+from foamsmc.study import MAX_RUNS as MAX_STUDY_RUNS     # combinations of --vary values
 
 #: --set examples that are valid for a material card and for a case
 SET_EXAMPLE = {"card": "friction.lambda='0 MPa s/m'", "case": "press.max_force='3000 kN'"}
@@ -21,9 +22,29 @@ def _add_set(p: argparse.ArgumentParser, of: str = "case") -> None:
                         + ("; the card's keys under material." if of == "case" else "") + ")")
 
 
+#: Upper bounds of the counting options (docs/refuses.md): beyond them a fit or run only
+#: allocates (``--levels 100000000`` asked numpy for 763 MiB) without describing more.
+MAX_LEVELS = 1000          # an EOS table of 1000 pressure levels is 0.1 bar apart at 100 bar
+MAX_PROCESSORS = 1024      # as numerics.foam.processors
+#: foamsmc.characterization.compaction.EXTRAPOLATION, for the help (without importing the fits)
+COMPACTION_EXTRAPOLATION = 1.2
+
+
+def _output_path(text: str) -> Path:
+    """-o's value: a path, not an empty string (which Path reads as the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a folder or file name, got an empty string "
+                                         "(give . for the current folder where a command "
+                                         "writes files into one)")
+    return Path(text)
+
+
+_output_path.__name__ = "path"
+
+
 def _add_output(p: argparse.ArgumentParser, default: Path | None = None,
                 what: str = "output folder") -> None:
-    p.add_argument("-o", "--output", type=Path, default=default,
+    p.add_argument("-o", "--output", type=_output_path, default=default,
                    help=what + (f" (default {default})" if default is not None else ""))
     p.add_argument("--overwrite", action="store_true", help="replace results written before")
 
@@ -45,18 +66,60 @@ def _quantity(dimension: str, positive: bool = False):
     return parse
 
 
-def _at_least(n: int):
+def _count(low: int, high: int):
+    """A whole number from ``low`` to ``high``: every count option has both bounds."""
     def parse(text: str) -> int:
         try:
-            value = int(text)
+            value = int(text) if len(text) <= 20 else None
         except ValueError:
             value = None
-        if value is None or value < n:
-            raise argparse.ArgumentTypeError(f"expected a whole number of at least {n}, "
-                                             f"got {text!r}")
+        if value is None or not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"expected a whole number of at least {low} and "
+                                             f"at most {high}, got {text[:40]!r}")
         return value
     parse.__name__ = "count"
     return parse
+
+
+def _card_inputs(card: str | Path, base: Path | None = None, material=None) -> list[Path]:
+    """The files a material card is read from: the card (unless built in) and its EOS table
+    files. ``base``: the folder a case names the card from."""
+    from foamsmc.config.material import CARDS, card_path
+    p = Path(card)
+    try:
+        path = card_path(base / p if base is not None and (base / p).exists() else card)
+    except InputError:
+        return []
+    out = [] if path.resolve().parent == CARDS.resolve() else [path]
+    if material is not None:
+        out += [path.parent / t.file for t in material.compaction.tables.values() if t.file]
+    return out
+
+
+def _case_inputs(case_file: Path, case) -> list[Path]:
+    """The files a case is read from (output folders must not hold them: --overwrite would
+    delete them): the case, its card and the card's tables, an orientation file."""
+    from foamsmc.config.yamlio import Document
+    files = [Path(case_file)]
+    material = Document.read(case_file).data.get("material")
+    if isinstance(material, str):
+        files += _card_inputs(material, Path(case_file).parent, case.material)
+    orientation = case.fibers.initial_orientation
+    if orientation != "planar_isotropic":
+        files.append(Path(orientation))
+    return files
+
+
+def _fit_inputs(a) -> list[Path]:
+    files = list(a.csv) if isinstance(a.csv, list) else [a.csv]
+    return files + [Path(p) for p in (getattr(a, "reference", None),
+                                      getattr(a, "paper_curve", None)) if p]
+
+
+def _data_error(name: str, files, exc: Exception) -> InputError:
+    """A fit's numerical failure on data that passed the checks, as bad input."""
+    return InputError(f"the data cannot determine the {name} fit ({exc}); nothing was written",
+                      file=" ".join(map(str, files)))
 
 
 # ---------------------------------------------------------------- fit
@@ -64,16 +127,15 @@ def _fit(a, name: str, run) -> None:
     """Run a fit into a temporary folder; its NAME_fit.* join the output folder at the end."""
     import numpy as np
     out = Outputs(a.output, files=[f"{name}_fit{e}" for e in (".yaml", ".png", ".txt")],
-                  overwrite=a.overwrite)
+                  overwrite=a.overwrite, inputs=_fit_inputs(a))
     with out.writing() as tmp:
         try:
             result = run(tmp)
         except InputError:
             raise
         except (ValueError, ArithmeticError, IndexError, np.linalg.LinAlgError) as exc:
-            raise InputError(f"the data cannot determine the {name} fit ({exc}); nothing was "
-                             "written", file=" ".join(map(str, a.csv if isinstance(a.csv, list)
-                                                          else [a.csv]))) from None
+            raise _data_error(name, a.csv if isinstance(a.csv, list) else [a.csv],
+                              exc) from None
     print(result.report)
     print(f"\nwrote {a.output}/{result.name}_fit.yaml, .png, .txt")
 
@@ -94,7 +156,7 @@ def cmd_fit_friction(a) -> None:
     from foamsmc.characterization import friction
     options = {"dp_min": a.min_drop, "p_covered": a.p_covered, "v0": a.v0}
     _fit(a, "friction", lambda out: friction.run(
-        a.csv, out, refine=not a.paper_method,
+        a.csv, out, refine=not a.paper_method, flags=friction.FLAGS,
         **{k: v for k, v in options.items() if v is not None}))
 
 
@@ -103,7 +165,7 @@ def cmd_fit_thermal(a) -> None:
     options = {"rho": a.density, "cp": a.specific_heat, "TM": a.mold_temperature,
                "T0": a.initial_temperature, "H": a.height}
     _fit(a, "thermal", lambda out: thermal.run(
-        a.csv, out, **{k: v for k, v in options.items() if v is not None}))
+        a.csv, out, flags=thermal.FLAGS, **{k: v for k, v in options.items() if v is not None}))
 
 
 # ---------------------------------------------------------------- material
@@ -121,7 +183,8 @@ def cmd_oned(a) -> None:
     from foamsmc.oned import output, run
     case = load_case(a.case, a.overrides)        # everything validated before anything runs
     outdir = a.output or Path("results") / case.name / "oned"
-    out = Outputs(outdir, overwrite=a.overwrite)  # checked before the solve
+    out = Outputs(outdir, overwrite=a.overwrite,      # checked before the solve
+                  inputs=_case_inputs(a.case, case))
     print(f"1D model of {case.name}: {case.numerics.oned.cells} cells, controller "
           f"{case.press.controller}")
     t0 = time.perf_counter()
@@ -141,14 +204,15 @@ def cmd_oned(a) -> None:
 # ---------------------------------------------------------------- compare
 def cmd_compare(a) -> None:
     from foamsmc.compare import compare
-    case = None
+    case, inputs = None, list(a.runs)
     if a.case:
         from foamsmc.config.case import load_case
         case = load_case(a.case, a.overrides)
+        inputs += _case_inputs(a.case, case)
     if a.label and len(a.label) != len(a.runs):
         raise InputError(f"{len(a.label)} --label for {len(a.runs)} runs: give one per run, "
                          "in order", key="--label")
-    out = Outputs(a.output, overwrite=a.overwrite)
+    out = Outputs(a.output, overwrite=a.overwrite, inputs=inputs)
     with out.writing() as tmp:
         text = compare(a.runs, a.label or None, tmp, case)
     print(text)
@@ -158,7 +222,7 @@ def cmd_compare(a) -> None:
 def cmd_study(a) -> None:
     from foamsmc.study import run_study
     out = a.output or Path("results") / f"study_{a.case.stem}"
-    table = run_study(a.case, a.vary, out, a.solver, a.overrides)
+    table = run_study(a.case, a.vary, out, a.solver, a.overrides, max_runs=MAX_STUDY_RUNS)
     print((table).read_text().rstrip())
     print(f"\nwrote {table} and {out}/study.png; the runs in {out}/runs/")
 
@@ -169,6 +233,9 @@ def cmd_build_case(a) -> None:
     from foamsmc.foam.build import LAYING_FILE, Mesh, build_case
     case = load_case(a.case, a.overrides)        # everything validated before anything is written
     outdir = a.output or Path("results") / case.name / "foam"
+    # where it writes, checked before anything is drawn or rendered (build_case itself decides
+    # what --overwrite may replace: a case folder it built)
+    check_location(outdir, inputs=_case_inputs(a.case, case))
     if case.bundles is not None:
         t = case.material.fibers.bundle_thickness
         print("bundles: drawn, " + (f"then laid {units.to(t, 'mm'):g} mm apart (under a minute "
@@ -205,6 +272,15 @@ def cmd_run(a) -> None:
 def cmd_post(a) -> None:
     from foamsmc.foam.dictionary import built_case
     from foamsmc.foam.post import post_case
+    results = Path(a.dir) / "results"             # renewed as a whole: not the current folder
+    try:
+        cwd = Path.cwd().resolve()
+        holds_cwd = results.resolve() in [cwd, *cwd.parents]
+    except OSError:
+        holds_cwd = False
+    if holds_cwd:
+        raise InputError("is the current folder or holds it, and post replaces it as a whole; "
+                         "run post from another folder", file=str(results))
     oned = None
     if not a.no_oned:               # the 1D model of the case as built, for the overlay
         from foamsmc.oned import run
@@ -219,7 +295,17 @@ def cmd_post(a) -> None:
 
 
 def cmd_export(a) -> None:
-    from foamsmc.foam.export import export
+    from foamsmc.foam.export import FORMATS, export
+    inputs = [a.dir] + ([a.map] if a.map else [])
+    if a.output is not None:          # checked before the run is read (seconds for a large one)
+        path = Path(a.output)
+        if path.suffix != FORMATS[a.format]:
+            raise InputError(f"a {a.format} file ends in {FORMATS[a.format]}", file=str(path),
+                             key="-o/--output")
+        names = [path.name] + ([path.stem + "_orientation.csv"] if a.format == "abaqus" else [])
+        Outputs(path.parent, files=names, overwrite=a.overwrite, inputs=inputs)
+    elif Path(a.dir).is_dir():
+        check_location(Path(a.dir) / "results", files=[], inputs=[a.map] if a.map else [])
     for path in export(a.dir, a.format, a.output, a.time, overwrite=a.overwrite, onto=a.map,
                        method=a.method, mesh_unit=a.mesh_unit):
         print(f"wrote {path}")
@@ -227,10 +313,21 @@ def cmd_export(a) -> None:
 
 # ---------------------------------------------------------------- report
 def cmd_report(a) -> None:
-    from foamsmc.characterization.overview import characterization_report
-    out = Outputs(a.output, overwrite=a.overwrite)
+    import numpy as np
+
+    from foamsmc.characterization.overview import MEASURED, characterization_report
+    from foamsmc.config.material import load_material
+    material = load_material(a.card, a.overrides)       # (checked first: the card's message)
+    inputs = [Path(a.data) / f for f in MEASURED.values()] + _card_inputs(a.card,
+                                                                          material=material)
+    out = Outputs(a.output, overwrite=a.overwrite, inputs=inputs)
     with out.writing() as tmp:
-        characterization_report(a.data, tmp, card=a.card, overrides=a.overrides)
+        try:
+            characterization_report(a.data, tmp, card=a.card, overrides=a.overrides)
+        except InputError:
+            raise
+        except (ValueError, ArithmeticError, IndexError, np.linalg.LinAlgError) as exc:
+            raise _data_error("characterization", [a.data], exc) from None
     print(f"wrote {a.output}/report.txt and its figures")
 
 
@@ -267,9 +364,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("csv", type=Path, help="the compaction data (hencky_strain, pressure_bar)")
     p.add_argument("--reference", type=Path, help="CSV (hencky_strain, pressure_bar) to compare with")
     p.add_argument("--p-max", type=_quantity("pressure", positive=True), default=120e5,
-                   help="highest pressure level (default 120 bar)")
-    p.add_argument("--levels", type=_at_least(2), default=20,
-                   help="number of pressure levels (default 20)")
+                   help="highest pressure level (default 120 bar); at most "
+                        f"{COMPACTION_EXTRAPOLATION:g} times the highest pressure of every "
+                        "trial")
+    p.add_argument("--levels", type=_count(2, MAX_LEVELS), default=20,
+                   help=f"number of pressure levels, 2 to {MAX_LEVELS} (default 20)")
     _add_output(p, Path("results/fit"))
     _add_quiet(p)
     p.set_defaults(func=cmd_fit_compaction)
@@ -296,11 +395,17 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Fit kappa and k of 1D conduction with Robin contact at the "
                                     "mold and an adiabatic top to thermocouple histories.")
     p.add_argument("csv", type=Path, help="time_s and one T_<height>mm_C column per thermocouple")
-    p.add_argument("--density", help="stack density (default '1480 kg/m^3')")
-    p.add_argument("--specific-heat", help="(default '1530 J/(kg K)')")
-    p.add_argument("--mold-temperature", help="(default '145 degC')")
-    p.add_argument("--initial-temperature", help="(default '24 degC')")
-    p.add_argument("--height", help="stack height H (default '11 mm')")
+    p.add_argument("--density", help="stack density (default '1480 kg/m^3'; 100 to 20000 "
+                   "kg/m^3, as a card's density)")
+    p.add_argument("--specific-heat", help="specific heat of the stack (default '1530 J/(kg K)'; "
+                   "100 to 1e5 J/(kg K), as a card's thermal.specific_heat)")
+    p.add_argument("--mold-temperature", help="temperature of the molds in the trial (default "
+                   "'145 degC'; -100 to 400 degC, as a case's, and at least 5 K from the initial "
+                   "temperature)")
+    p.add_argument("--initial-temperature", help="temperature of the stack when it "
+                   "touches the mold (default '24 degC'; -100 to 400 degC)")
+    p.add_argument("--height", help="stack height H (default '11 mm'; at most 200 mm, as a "
+                   "case's geometry.stack_height)")
     _add_output(p, Path("results/fit"))
     _add_quiet(p)
     p.set_defaults(func=cmd_fit_thermal)
@@ -350,10 +455,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("case", type=Path, help="case YAML (see cases/)")
     p.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
                    help="a key and its values, e.g. --vary process.mold_temperature='140 degC,"
-                        "150 degC' (repeatable: the combinations of all)")
+                        "150 degC' (repeatable: the combinations of all, at most "
+                        f"{MAX_STUDY_RUNS} runs)")
     p.add_argument("--solver", choices=["oned", "foam"], default="oned",
                    help="the 1D model (default) or smcFoam (build-case, run, post per run)")
-    p.add_argument("-o", "--output", type=Path,
+    p.add_argument("-o", "--output", type=_output_path,
                    help="study folder, resumed if it exists (default results/study_CASE)")
     _add_quiet(p)
     _add_set(p)
@@ -364,7 +470,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Validate the case, then write its OpenFOAM case folder "
                                    "(mesh, fields, dictionaries, Allrun; see docs/foam.md).")
     p.add_argument("case", type=Path, help="case YAML (see cases/)")
-    p.add_argument("-o", "--output", type=Path, help="case folder (default results/CASE/foam)")
+    p.add_argument("-o", "--output", type=_output_path,
+                   help="case folder (default results/CASE/foam)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace an existing case folder built before")
     _add_quiet(p)
@@ -376,7 +483,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(in parallel with --np > 1), with a progress bar of the "
                                    "simulated time; a failing step shows the end of its log.")
     p.add_argument("dir", type=Path, help="case folder written by build-case")
-    p.add_argument("--np", type=_at_least(1), help="processors (default: numerics.foam.processors)")
+    p.add_argument("--np", type=_count(1, MAX_PROCESSORS),
+                   help=f"processors, 1 to {MAX_PROCESSORS} (default: numerics.foam.processors)")
     p.add_argument("--resume", action="store_true",
                    help="continue from the latest time, without re-meshing")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
@@ -385,7 +493,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("post", help="timeseries.csv and plots of an smcFoam run",
                        description="Convert postProcessing/press.dat into results/timeseries.csv "
                                    "(the 1D model's columns), plot it, overlay the 1D model of "
-                                   "the same case and report the SMC lost through the vent.")
+                                   "the same case and report the SMC lost through the vent. "
+                                   "DIR/results is the run's own and renewed as a whole each "
+                                   "time (exports written there are kept).")
     p.add_argument("dir", type=Path, help="case folder written by build-case")
     p.add_argument("--no-oned", action="store_true", help="skip the 1D model overlay")
     _add_quiet(p)
@@ -399,7 +509,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir", type=Path, help="case folder written by build-case, after its run")
     p.add_argument("--format", choices=["vtu", "abaqus"], default="vtu",
                    help="vtu (ParaView) or abaqus (.inp deck and per-element CSV); default vtu")
-    p.add_argument("-o", "--output", type=Path,
+    p.add_argument("-o", "--output", type=_output_path,
                    help="file to write (default DIR/results/orientation_<time>.vtu|.inp)")
     p.add_argument("--time", help="write time folder, e.g. 0.5 (default: the latest)")
     p.add_argument("--map", type=Path, metavar="MESH",

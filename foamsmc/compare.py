@@ -78,7 +78,8 @@ def differences(ref: dict, other: dict) -> dict[str, float]:
         a = np.interp(tt, ref["t_plot"], ref[k])
         b = np.interp(tt, other["t_plot"], other[k])
         if np.all(np.isfinite(a)) and np.all(np.isfinite(b)):
-            out[f"RMS d{k}"] = float(np.sqrt(np.mean((b - a) ** 2)))
+            unit = " (kN)" if k == "F" else " (bar)" if k.startswith("p_") else ""
+            out[f"RMS d{k}{unit}"] = float(np.sqrt(np.mean((b - a) ** 2)))
     return out
 
 

@@ -46,8 +46,13 @@ def split_values(text: str) -> list[str]:
     return [v for v in out if v]
 
 
-def variants(vary: list[str]) -> list[Variant]:
-    """The combinations of ``key=v1,v2,...`` items, the first key varying slowest."""
+#: The most runs one study may hold (foamsmc study --vary): the combinations multiply.
+MAX_RUNS = 1000
+
+
+def variants(vary: list[str], max_runs: int | None = MAX_RUNS) -> list[Variant]:
+    """The combinations of ``key=v1,v2,...`` items, the first key varying slowest (at most
+    ``max_runs`` of them: refused before they are made)."""
     axes = []
     for item in vary:
         key, sep, values = item.partition("=")
@@ -57,6 +62,13 @@ def variants(vary: list[str]) -> list[Variant]:
         axes.append([(key.strip(), v) for v in split_values(values)])
     if len({k for k, _ in (a[0] for a in axes)}) != len(axes):
         raise InputError("a key is given to --vary twice", key="--vary")
+    count = 1
+    for a in axes:
+        count *= len(a)
+    if max_runs is not None and count > max_runs:
+        raise InputError(f"{' x '.join(str(len(a)) for a in axes)} = {count} combinations: "
+                         f"expected at most {max_runs} runs in one study (split it)",
+                         key="--vary")
     out = [Variant(tuple(c)) for c in itertools.product(*axes)]
     names = [v.name for v in out]
     if len(set(names)) != len(names):
@@ -66,15 +78,30 @@ def variants(vary: list[str]) -> list[Variant]:
 
 
 def run_study(case_file: str | Path, vary: list[str], out: Path, solver: str = "oned",
-              overrides: list[str] | None = None, progress=print) -> Path:
-    """Run (or resume) the study into ``out``; returns study.csv's path."""
+              overrides: list[str] | None = None, progress=print,
+              max_runs: int | None = MAX_RUNS) -> Path:
+    """Run (or resume) the study into ``out``; returns study.csv's path.
+
+    Everything is checked before the first run: the values (every case validated), their
+    number (at most ``max_runs``), the study folder and every run folder (not under a file,
+    writable, not holding the case file: foamsmc.outputs.check_location).
+    """
     from foamsmc.config.case import load_case
+    from foamsmc.outputs import check_location
 
     if solver not in ("oned", "foam"):
         raise InputError(f"--solver {solver!r}: expected oned or foam", key="--solver")
     base = list(overrides or [])
-    runs = variants(vary)
+    runs = variants(vary, max_runs)
     cases = [load_case(case_file, base + v.sets) for v in runs]     # all checked first
+    out = Path(out)
+    inputs = [Path(case_file)]
+    check_location(out, inputs=inputs, files=["study.csv", "study.png", "runs"])
+    for v in runs:
+        d = out / "runs" / v.name
+        series = (d if solver == "oned" else d / "results") / "timeseries.csv"
+        if not series.is_file():
+            check_location(d, inputs=inputs, key="-o/--output (a run's folder)")
     out.mkdir(parents=True, exist_ok=True)
     folders = []
     for i, (v, case) in enumerate(zip(runs, cases), 1):
@@ -95,7 +122,7 @@ def run_study(case_file: str | Path, vary: list[str], out: Path, solver: str = "
 def _run_oned(case, d: Path) -> None:
     from foamsmc.oned import output, run
     from foamsmc.outputs import Outputs
-    target = Outputs(d, overwrite=True)
+    target = Outputs(d, overwrite=True, key="-o/--output (a run's folder)")
     result = run(case, progress=False)
     with target.writing() as tmp:
         output.write(result, tmp)

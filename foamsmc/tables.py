@@ -37,15 +37,41 @@ def finite_number(text: str) -> float | None:
     return value if math.isfinite(value) else None
 
 
+def _rows(fh, path: Path):
+    """(line, row) of a CSV text; the csv module's own refusals (a cell longer than its field
+    limit, a NUL byte, a quote left open) become an InputError with the file and line."""
+    reader = csv.reader(fh)
+    lineno = 0
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            reason = str(exc)
+            if "field larger than field limit" in reason:
+                reason = (f"a cell of more than {csv.field_size_limit()} characters; a "
+                          "measurement table holds numbers (is this a CSV table?)")
+            raise InputError(f"not a readable CSV table: {reason}", file=str(path),
+                             line=reader.line_num or lineno + 1) from None
+        lineno += 1
+        yield lineno, row
+
+
 def read_csv(path: str | Path, required: list[str] | None = None, *,
              prefix_columns: list[str] | None = None, text_columns: tuple[str, ...] = (),
-             empty_as_nan: bool = False) -> dict[str, np.ndarray]:
+             empty_as_nan: bool = False,
+             greater_than: dict[str, tuple[float, str]] | None = None) -> dict[str, np.ndarray]:
     """Read a numeric CSV table into ``{column: float array}``.
 
     required:        columns that must be present (InputError naming the file otherwise)
     prefix_columns:  prefixes of which at least one column must exist (e.g. ``["p_"]``)
     text_columns:    columns kept as strings (e.g. ``("mode",)``)
     empty_as_nan:    read empty cells as NaN instead of rejecting them
+    greater_than:    ``{column: (bound, what the bound is)}``: every cell of the column must
+                     exceed the bound (a name ending in ``*`` stands for the columns it
+                     starts), else an InputError with the line, e.g.
+                     ``{"temperature_C": (-273.15, "absolute zero")}``
     Every other cell must be a number.
     """
     path = Path(path)
@@ -54,15 +80,15 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
     rows, header, header_line = [], None, None
     text = read_text(path, "save the table as UTF-8 CSV")
     with io.StringIO(text, newline="") as fh:
-        for lineno, row in enumerate(csv.reader(fh), start=1):
+        for lineno, row in _rows(fh, path):
             if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
                 continue
             cells = [c.strip() for c in row]
             if header is None:
                 header, header_line = cells, lineno
                 if len(set(header)) != len(header):
-                    raise InputError(f"duplicate column names in the header {header}",
-                                     file=str(path), line=lineno)
+                    raise InputError("duplicate column names in the header "
+                                     f"{_cut(str(header), 300)}", file=str(path), line=lineno)
                 continue
             if len(cells) != len(header):
                 raise InputError(f"expected {len(header)} values ({', '.join(header)}), "
@@ -74,8 +100,12 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
                     continue
                 v = finite_number(cell)
                 if v is None:
-                    raise InputError(f"column '{name}': expected a finite number, got {cell!r}",
-                                     file=str(path), line=lineno)
+                    raise InputError(f"column '{name}': expected a finite number, got "
+                                     f"{_cut(cell)!r}", file=str(path), line=lineno)
+                bound = _bound(greater_than, name)
+                if bound is not None and not v > bound[0]:
+                    raise InputError(f"column '{name}': {cell} is not above {bound[1]} "
+                                     f"({bound[0]:g})", file=str(path), line=lineno)
                 values.append(v)
             rows.append(values)
     if header is None:
@@ -83,11 +113,12 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
     missing = [c for c in required or [] if c not in header]
     if missing:
         raise InputError(f"missing column(s) {missing}; the header (line {header_line}) has "
-                         f"{header}", file=str(path))
+                         f"{_cut(str(header), 300)}", file=str(path))
     for pre in prefix_columns or []:
         if not any(h.startswith(pre) for h in header):
             raise InputError(f"expected at least one column named '{pre}...'; the header "
-                             f"(line {header_line}) has {header}", file=str(path))
+                             f"(line {header_line}) has {_cut(str(header), 300)}",
+                             file=str(path))
     if not rows:
         raise InputError("the table has a header but no data rows", file=str(path))
     data = np.array(rows, dtype=object)
@@ -95,18 +126,32 @@ def read_csv(path: str | Path, required: list[str] | None = None, *,
             for i, name in enumerate(header)}
 
 
-def read_sensor_table(path: str | Path, fixed: list[str], pattern: str, example: str
+def _cut(text: str, n: int = 60) -> str:
+    return text if len(text) <= n else text[:n] + "..."
+
+
+def _bound(bounds: dict[str, tuple[float, str]] | None, name: str) -> tuple[float, str] | None:
+    for key, b in (bounds or {}).items():
+        if key == name or (key.endswith("*") and name.startswith(key[:-1])):
+            return b
+    return None
+
+
+def read_sensor_table(path: str | Path, fixed: list[str], pattern: str, example: str,
+                      greater_than: dict[str, tuple[float, str]] | None = None
                       ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
     """A table of time histories, one column per sensor whose position is in its name.
 
     fixed:   the other columns, all required; the first is the time and must increase
     pattern: regular expression of a sensor column with a group ``pos`` (the position in mm)
     example: a sensor column name for the error message, e.g. ``p_32mm_bar``
+    greater_than: as for :func:`read_csv`
     Returns (the fixed columns, sensor positions in m sorted, values of shape (n_t, n_sensors)).
     """
     import re
     rx = re.compile(pattern)
-    data = read_csv(path, required=fixed, prefix_columns=[example.split("_")[0] + "_"])
+    data = read_csv(path, required=fixed, prefix_columns=[example.split("_")[0] + "_"],
+                    greater_than=greater_than)
     pos, cols = [], []
     for name, values in data.items():
         if name in fixed:

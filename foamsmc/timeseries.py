@@ -25,6 +25,8 @@ def unit_of(key: str) -> str | None:
         return "bar"
     if key.startswith("u_mean_"):
         return "mm/s"
+    if key.startswith("dT_"):                # gap.csv: bottom minus top temperature
+        return "K"
     return UNITS.get(key)
 
 
@@ -40,7 +42,8 @@ def column_name(key: str) -> str:
 def column_key(name: str) -> str:
     """The key of a CSV column written by :func:`column_name`; an older run's plain key is
     its own key."""
-    for suffix in {_suffix(u) for u in (*UNITS.values(), unit_of("p_"), unit_of("u_mean_"))}:
+    for suffix in {_suffix(u) for u in (*UNITS.values(), unit_of("p_"), unit_of("u_mean_"),
+                                        unit_of("dT_"))}:
         key = name[:-len(suffix) - 1]
         if name.endswith("_" + suffix) and key and column_name(key) == name:
             return key
@@ -54,17 +57,48 @@ def read_timeseries(path: str | Path, required=("t", "F")) -> dict[str, np.ndarr
     from foamsmc.tables import read_csv
     raw = read_csv(path, text_columns=("mode",), empty_as_nan=True)
     fr = {column_key(k): v for k, v in raw.items()}
+    name = {column_key(k): k for k in raw}           # as the file's header has it
     missing = [k for k in required if k not in fr]
     if missing:
-        raise InputError(f"missing columns {', '.join(column_name(k) for k in missing)}",
-                         file=str(path))
+        other = [c for c in raw for k in missing if c.startswith(f"{k}_")]   # another unit
+        raise InputError(f"missing columns {', '.join(column_name(k) for k in missing)}"
+                         + (f" (the header has {', '.join(other)}: another unit)"
+                            if other else ""), file=str(path))
+    lines = None
+    for key in required:                 # a value on every line (other columns may be empty)
+        empty = np.flatnonzero(np.isnan(fr[key])) if fr[key].dtype.kind == "f" else []
+        if len(empty):
+            lines = lines or data_lines(path)
+            whole = " (the whole column is empty)" if len(empty) == len(fr[key]) else ""
+            raise InputError(f"column '{name[key]}': empty, expected "
+                             f"{'the time' if key == 't' else 'a number'} on every line{whole}",
+                             file=str(path), line=lines[empty[0]])
     if "t" in fr:
         back = np.flatnonzero(np.diff(fr["t"]) <= 0)
-        if back.size:                    # the data line after the header line 1
+        if back.size:
+            lines = lines or data_lines(path)
             raise InputError(f"the time does not increase: {fr['t'][back[0] + 1]:g} s after "
                              f"{fr['t'][back[0]]:g} s (not one run's history?)",
-                             file=str(path), line=int(back[0]) + 3)
+                             file=str(path), line=lines[back[0] + 1])
     return fr
+
+
+def data_lines(path: str | Path) -> list[int]:
+    """The line numbers of a CSV table's data rows, counted as foamsmc.tables.read_csv counts
+    them (blank and ``#`` lines skipped, the first other line the header)."""
+    import io
+
+    from foamsmc.tables import read_text
+    out, header = [], False
+    text = read_text(Path(path), "save the table as UTF-8 CSV")
+    with io.StringIO(text, newline="") as fh:
+        for lineno, row in enumerate(csv.reader(fh), start=1):
+            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+                continue
+            if header:
+                out.append(lineno)
+            header = True
+    return out
 
 
 #: Columns of timeseries.csv with their number formats (empty cells for NaN).

@@ -7,8 +7,10 @@ Inside foamsmc every number is SI: m, s, kg, Pa, N, W, and temperatures in K.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
+import re
 
 import pint
 
@@ -49,12 +51,45 @@ EXAMPLE = {
     "dimensionless": "0.6",
 }
 
+#: A quantity as the project reads it: a plain number, then a unit written as engineers write
+#: it.  pint evaluates whole expressions (``9**9**9 mm`` would compute a number of 370 million
+#: digits), so the text is checked against this grammar before pint sees it: the magnitude is
+#: a decimal number (ASCII digits, ``inf``/``nan`` read to be refused as not finite), the unit
+#: products and quotients of unit names, each with at most one small power (``m^2``,
+#: ``m**-1``, ``s^0.5``), in one level of parentheses (``W/(m^2 K)``), ``1/s`` for rates.
+MAX_TEXT = 100
+_NUMBER = r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf(?:inity)?|nan)"
+_EXPONENT = r"[+-]?[0-9](?:\.[0-9]{1,3})?"
+_POWER = rf"\s*(?:\^|\*\*)\s*(?:{_EXPONENT}|\(\s*{_EXPONENT}\s*\))"
+_NAME = r"(?:[A-Za-zµμΩ_]+[²³]?|%)"         # a unit name: letters and '_', then m² or m³
+_ATOM = rf"{_NAME}(?:{_POWER})?"
+_SEP = r"(?:\s*[*/]\s*|\s+)"
+_TERM = rf"(?:{_ATOM}|\(\s*{_ATOM}(?:{_SEP}{_ATOM})*\s*\)(?:{_POWER})?)"
+_UNIT = rf"(?:1\s*/\s*)?{_TERM}(?:{_SEP}{_TERM})*"
+_QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})(?:\s*(?P<unit>{_UNIT}))?\s*", re.IGNORECASE)
+
+
+def split(text: str) -> tuple[float, str]:
+    """(magnitude, unit text) of a quantity string such as ``"72 kPa s"``, checked against
+    the grammar above; raises ``ValueError`` saying what is expected."""
+    s = text.strip().replace("°C", "degC").replace("°", "deg")
+    if len(s) > MAX_TEXT:
+        raise ValueError(f"a quantity of more than {MAX_TEXT} characters")
+    m = _QUANTITY.fullmatch(s)
+    if m is None:
+        raise ValueError("expected a plain number and a unit, e.g. 1.5e3 kg/m^3 or "
+                         "403 W/(m^2 K): no arithmetic, no powers of numbers, unit powers "
+                         "of one digit")
+    return float(m["number"]), (m["unit"] or "").strip()
+
+
 def parse(text: str | float, dimension: str) -> float:
     """Value of ``text`` in the SI unit of ``dimension`` (a key of :data:`SI`).
 
     A bare number is accepted only for dimensionless quantities; a temperature
     *difference* written in degC (as engineers do, e.g. WLF's alpha2) is read
-    as a difference.  Raises ``ValueError`` with what was expected.
+    as a difference.  Only a number followed by a unit is read (:func:`split`): no
+    arithmetic, no powers of numbers.  Raises ``ValueError`` with what was expected.
     """
     target = SI[dimension]
     expected = f"a {dimension}" + (f" such as '{EXAMPLE[dimension]}'" if dimension in EXAMPLE else "")
@@ -62,39 +97,67 @@ def parse(text: str | float, dimension: str) -> float:
         raise ValueError(f"expected {expected}, got {text!r}")
     if isinstance(text, numbers.Real):
         if dimension == "dimensionless":
-            return _physical(float(text), text, dimension, expected)
-        raise ValueError(f"expected {expected}: the unit is missing in {text!r}")
+            return _physical(_float(text), text, dimension, expected)
+        raise ValueError(f"expected {expected}: the unit is missing in {_shown(text)}")
     if not isinstance(text, str):
-        raise ValueError(f"expected {expected}, got {text!r}")
-    s = text.strip().replace("°C", "degC").replace("°", "deg")
+        raise ValueError(f"expected {expected}, got {_shown(repr(text))}")
+    return _parse_text(text, dimension, expected)
+
+
+@functools.lru_cache(maxsize=4096)
+def _parse_text(text: str, dimension: str, expected: str) -> float:
+    """:func:`parse` of a string (pure: cached, a card's values are read for every case)."""
+    target = SI[dimension]
+    shown = _shown(text)
     try:
-        q = ureg.Quantity(s)
+        magnitude, unit = split(text)
+    except ValueError as exc:
+        raise ValueError(f"expected {expected}, cannot read {shown!r} ({exc})") from None
+    if not math.isfinite(magnitude):
+        raise ValueError(f"expected {expected}: {shown!r} is not a finite number")
+    try:
+        q = ureg.Quantity(magnitude, unit)
     except Exception as exc:  # pint raises many types for unparsable text
-        raise ValueError(f"expected {expected}, cannot read {text!r} ({exc})") from None
-    if not isinstance(q, pint.Quantity):
-        q = ureg.Quantity(float(q), "")
+        raise ValueError(f"expected {expected}, cannot read {shown!r} ({exc})") from None
     if dimension == "dimensionless":
         if not q.dimensionless:
-            raise ValueError(f"expected a dimensionless number, got {text!r}")
+            raise ValueError(f"expected a dimensionless number, got {shown!r}")
         return _physical(float(q.to("").magnitude), text, dimension, expected)
     if q.unitless:
-        raise ValueError(f"expected {expected}: the unit is missing in {text!r}")
+        raise ValueError(f"expected {expected}: the unit is missing in {shown!r}")
     if dimension == "temperature difference" and q.units == ureg.degC:
         q = ureg.Quantity(q.magnitude, "delta_degC")
     try:
         value = float(q.to(target).magnitude)
     except pint.DimensionalityError:
         raise ValueError(
-            f"expected {expected}, got {text!r} (units of {q.dimensionality})") from None
+            f"expected {expected}, got {shown!r} (units of {q.dimensionality})") from None
+    except (ArithmeticError, pint.PintError) as exc:
+        raise ValueError(f"expected {expected}, cannot convert {shown!r} ({exc})") from None
     return _physical(value, text, dimension, expected)
+
+
+def _shown(text) -> str:
+    """``text`` for a message, cut to :data:`MAX_TEXT` characters."""
+    text = str(text)
+    return text if len(text) <= MAX_TEXT else text[:MAX_TEXT] + "..."
+
+
+def _float(value) -> float:
+    """``value`` as a float; an integer too large for one is infinite (refused as such)."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
 
 
 def _physical(value: float, text, dimension: str, expected: str) -> float:
     """``value`` if it is finite (and, for an absolute temperature, above 0 K)."""
     if not math.isfinite(value):
-        raise ValueError(f"expected {expected}: {text!r} is not a finite number")
+        raise ValueError(f"expected {expected}: {_shown(text)!r} is not a finite number")
     if dimension == "temperature" and value <= 0:
-        raise ValueError(f"expected {expected}: {text!r} is at or below absolute zero (0 K)")
+        raise ValueError(f"expected {expected}: {_shown(text)!r} is at or below absolute zero "
+                         "(0 K)")
     return value
 
 

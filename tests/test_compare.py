@@ -59,10 +59,10 @@ def test_differences_against_a_shifted_copy(oned_run, tmp_path):
     copy_run(d, tmp_path, shift)
     text = compare([d, tmp_path], ["a", "b"], tmp_path / "cmp")
     table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
-    assert float(table[1]["RMS dF"]) == pytest.approx(10.0, abs=1e-3)
-    assert float(table[1]["RMS dp_P1"]) == pytest.approx(2.0, abs=1e-3)
-    assert float(table[1]["RMS dp_P2"]) == pytest.approx(0.0, abs=1e-6)
-    assert "RMS dF" in text and (tmp_path / "cmp" / "compare.png").stat().st_size > 1000
+    assert float(table[1]["RMS dF (kN)"]) == pytest.approx(10.0, abs=1e-3)
+    assert float(table[1]["RMS dp_P1 (bar)"]) == pytest.approx(2.0, abs=1e-3)
+    assert float(table[1]["RMS dp_P2 (bar)"]) == pytest.approx(0.0, abs=1e-6)
+    assert "RMS dF (kN)" in text and (tmp_path / "cmp" / "compare.png").stat().st_size > 1000
 
 
 def test_a_run_that_never_switched_is_aligned_from_contact(oned_run, tmp_path):
@@ -76,8 +76,8 @@ def test_a_run_that_never_switched_is_aligned_from_contact(oned_run, tmp_path):
     assert label in text.splitlines()[0]                       # labels are not cut
     table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
     assert table[1]["switch (s after contact)"] == ""
-    assert float(table[1]["RMS dF"]) == pytest.approx(0.0, abs=1e-9)
-    assert float(table[1]["RMS dp_P1"]) == pytest.approx(0.0, abs=1e-9)
+    assert float(table[1]["RMS dF (kN)"]) == pytest.approx(0.0, abs=1e-9)
+    assert float(table[1]["RMS dp_P1 (bar)"]) == pytest.approx(0.0, abs=1e-9)
 
 
 def test_missing_or_bad_timeseries(tmp_path):
@@ -100,6 +100,15 @@ def test_runs_written_before_the_units_headers_still_compare(oned_run, tmp_path)
     assert "F" in (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
     compare([d, tmp_path], ["new", "old"], tmp_path / "cmp")
     table = list(csv.DictReader((tmp_path / "cmp" / "compare.csv").open()))
-    assert float(table[1]["RMS dF"]) == pytest.approx(0.0, abs=1e-9)
+    assert float(table[1]["RMS dF (kN)"]) == pytest.approx(0.0, abs=1e-9)
     assert table[1]["switch (s after contact)"] == table[0]["switch (s after contact)"]
 
+
+
+def test_every_dimensional_column_names_its_unit():
+    """The headers of timeseries.csv and gap.csv carry their units, and read back to the keys."""
+    from foamsmc.timeseries import column_key, column_name
+    for key, name in [("F", "F_kN"), ("p_P1", "p_P1_bar"), ("hdot", "hdot_mm_per_s"),
+                      ("u_mean_P3", "u_mean_P3_mm_per_s"), ("dT_P3", "dT_P3_K"),
+                      ("Axx", "Axx"), ("shear_P3", "shear_P3")]:
+        assert column_name(key) == name and column_key(name) == key

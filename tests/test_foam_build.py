@@ -505,7 +505,8 @@ print("End")
 @needs_openfoam
 def test_run_follows_the_solver_resumes_and_reports_failures(tmp_path, monkeypatch, capsys):
     c = load_case(CASE, COARSE + ["numerics.foam.end_after_switch=0.2 s", "output.max_time=1 s",
-                                  "numerics.foam.processors=1"])
+                                  "numerics.foam.processors=1",
+                                  "numerics.foam.max_delta_t=50 ms"])   # the stand-in's step
     d = build_case(c, tmp_path / "run")
     bindir = tmp_path / "bin"
     bindir.mkdir()
@@ -573,13 +574,14 @@ def _orientation_csv(path: Path, points: np.ndarray, A: np.ndarray) -> None:
 def test_initial_orientation_from_a_file(meshed, tmp_path):
     """fibers.initial_orientation = a CSV of tensors at points: each cell of 0/A holds the
     tensor of its nearest point (checked against blockMesh's own cell centres, by brute force),
-    projected onto a physical tensor; the file goes into the case folder and its case.yaml."""
+    a row off a physical tensor by its digits' rounding projected onto one; the file goes into
+    the case folder and its case.yaml."""
     rng = np.random.default_rng(1)
     pts = np.column_stack([rng.uniform(0, 0.9, 60), np.zeros(60), rng.uniform(0, 4.5e-3, 60)])
     a = rng.uniform(0.5, 0.95, 60)                     # in-plane, varying along the strip
     A = np.zeros((60, 3, 3))
     A[:, 0, 0], A[:, 1, 1] = a, 1 - a
-    A[0] = np.diag([0.6, 0.41, -0.01])                 # slightly negative A_zz: projected
+    A[0] = np.diag([0.6, 0.4 + 1e-7, -1e-7])           # rounding's negative A_zz: projected
     csv_path = tmp_path / "orientation.csv"
     _orientation_csv(csv_path, pts, A)
     case = load_case(CASE, COARSE + [f"fibers.initial_orientation={csv_path}"])
@@ -590,7 +592,7 @@ def test_initial_orientation_from_a_file(meshed, tmp_path):
     assert len(got) == len(C) and len(set(nearest)) > 10
     expect = A[nearest]
     fix = nearest == 0
-    expect[fix] = np.diag([0.6, 0.41, 0.0]) / 1.01
+    expect[fix] = np.diag([0.6, 0.4 + 1e-7, 0.0]) / (1 + 1e-7)
     assert got[:, 0] == pytest.approx(expect[:, 0, 0], abs=1e-9)
     assert got[:, 3] == pytest.approx(expect[:, 1, 1], abs=1e-9)
     assert got[:, 5] == pytest.approx(expect[:, 2, 2], abs=1e-9)
@@ -610,6 +612,11 @@ def test_bad_orientation_file_fails_before_anything_is_written(tmp_path, capsys)
                  "--set", f"fibers.initial_orientation={bad}"]) == 2
     err = capsys.readouterr().err
     assert "bad.csv" in err and "trace" in err and not out.exists()
+    _orientation_csv(bad, np.zeros((1, 3)), np.array([np.diag([0.6, 0.41, -0.01])]))
+    assert main(["build-case", str(CASE), "-o", str(out),
+                 "--set", f"fibers.initial_orientation={bad}"]) == 2   # a negative eigenvalue
+    err = capsys.readouterr().err
+    assert "bad.csv" in err and "eigenvalue" in err and not out.exists()
     with pytest.raises(InputError, match="1D model starts from planar isotropic"):
         from foamsmc.oned import run
         good = tmp_path / "good.csv"

@@ -1,6 +1,6 @@
 """``foamsmc fit friction``: power-law mold friction from press-rheometer pressure sensors.
 
-Physics notes 1.3 (paper section 2.3.1).  Plug flow between two sensors at
+model.md §1.3 (paper section 2.3.1).  Plug flow between two sensors at
 x_s < x_{s+1} balances the pressure drop against the friction on both molds,
 
     tau = h (p_{s+1} - p_s) / (2 (x_{s+1} - x_s))          (< 0 while SMC flows outward)
@@ -34,7 +34,7 @@ from matplotlib.ticker import FuncFormatter
 from scipy import optimize
 
 from foamsmc import tables, units
-from foamsmc.characterization.report import FitResult
+from foamsmc.characterization.report import FitResult, check_fragment
 from foamsmc.errors import InputError
 from foamsmc.materials.friction import friction_stress
 
@@ -47,6 +47,13 @@ RHEOMETER_SENSORS = {"P1": 0.032, "P2": 0.146, "P3": 0.248, "P5": 0.450, "P6": 0
 
 #: Options of :func:`run` and :func:`pairs`: SI default and dimension for units.parse.
 OPTIONS = {"dp_min": (5e5, "pressure"), "p_covered": (1e5, "pressure"), "v0": (1e-3, "velocity")}
+
+#: The command-line option of each of :data:`OPTIONS` (``run(flags=FLAGS)`` names them so).
+FLAGS = {"dp_min": "--min-drop", "p_covered": "--p-covered", "v0": "--v0"}
+
+#: The pairs' slip velocities must span at least this factor for lambda and m (the slope of
+#: log|tau| over log v_s) to be determined (docs/refuses.md).
+SLIP_SPAN = 2.0
 
 _SENSOR = re.compile(r"^p_(?P<pos>\d+(?:\.\d*)?|\.\d+)mm_bar$")
 
@@ -167,6 +174,14 @@ def fit_pairs(pr: Pairs, v0=PAPER["v0"], refine=True):
     if len(pr) < 2 or np.ptp(np.log(pr.v_s)) == 0:
         raise ValueError(f"need pairs at two or more slip velocities to fit lambda and m, "
                          f"got {len(pr)} pair evaluation(s)")
+    span = float(pr.v_s.max() / pr.v_s.min())
+    if span < SLIP_SPAN:
+        raise ValueError(f"the {len(pr)} pair evaluations have slip velocities from "
+                         f"{units.to(pr.v_s.min(), 'mm/s'):.4g} to "
+                         f"{units.to(pr.v_s.max(), 'mm/s'):.4g} mm/s, a factor of {span:.3g}: "
+                         f"m (the slope of log|tau| over log v_s) needs slip velocities "
+                         f"spanning a factor of {SLIP_SPAN:g} or more (sensors further apart, "
+                         "trials at other closing speeds)")
     A = np.column_stack([np.ones(len(pr)), np.log(pr.v_s / v0)])
     (c, m), *_ = np.linalg.lstsq(A, np.log(np.abs(pr.tau)), rcond=None)
     lam = np.exp(c) / v0
@@ -180,18 +195,23 @@ def fit_pairs(pr: Pairs, v0=PAPER["v0"], refine=True):
 
 
 def fit(times, gap, x, p, *, dp_min=OPTIONS["dp_min"][0], p_covered=OPTIONS["p_covered"][0],
-        v0=PAPER["v0"], refine=True) -> FitResult:
+        v0=PAPER["v0"], refine=True, source=None) -> FitResult:
     """Fit lambda and m to one trial (SI arrays, see :func:`pairs`); see :func:`fit_trials`."""
     return fit_trials([(times, gap, x, p)], dp_min=dp_min, p_covered=p_covered, v0=v0,
-                      refine=refine)
+                      refine=refine, source=source)
 
 
 def fit_trials(trials, *, dp_min=OPTIONS["dp_min"][0], p_covered=OPTIONS["p_covered"][0],
-               v0=PAPER["v0"], refine=True, names=None) -> FitResult:
-    """Fit lambda and m to the pooled pairs of several trials [(times, gap, x, p), ...] (SI)."""
+               v0=PAPER["v0"], refine=True, names=None, source=None) -> FitResult:
+    """Fit lambda and m to the pooled pairs of several trials [(times, gap, x, p), ...] (SI).
+
+    Pairs whose slip velocities span less than :data:`SLIP_SPAN` (ValueError), or a lambda or
+    m that a card refuses (InputError naming ``source``, the data files): nothing fitted."""
     pr = Pairs.concatenate([pairs(*tr, dp_min=dp_min, p_covered=p_covered, trial=i)
                             for i, tr in enumerate(trials)])
     lam, m = fit_pairs(pr, v0=v0, refine=refine)
+    if not (np.isfinite(lam) and np.isfinite(m)):
+        raise ValueError(f"the fit does not converge (lambda = {lam}, m = {m})")
     resid = np.log((pair_average_stress(pr, lam, m, v0) if refine
                     else friction_stress(pr.v_s, lam, m, v0)) / pr.tau)
     parameters = {"lambda": lam, "m": m, "v0": v0, "pairs": len(pr),
@@ -200,6 +220,7 @@ def fit_trials(trials, *, dp_min=OPTIONS["dp_min"][0], p_covered=OPTIONS["p_cove
     fragment = {"friction": {"lambda": units.format(lam, "MN s/m^3", digits=4),
                              "m": float(f"{m:.4g}"),
                              "v0": units.format(v0, "mm/s")}}
+    check_fragment(fragment, source)
     names = names or [f"trial {i + 1}" for i in range(len(trials))]
     return FitResult("friction", parameters, fragment,
                      _report(parameters, pr, refine, names), _figure(pr, lam, m, v0, names))
@@ -273,7 +294,7 @@ def synthesize(lam=PAPER["lambda"], m=PAPER["m"], v0=PAPER["v0"], *, h0=4.5e-3, 
                noise=0.0, seed=0):
     """Synthetic trial (times s, gap m, x m, p Pa (n_t, n_x)) of friction-dominated plug flow.
 
-    Physics notes 6.3 (incompressible, viscous stress neglected), constant
+    model.md §6.3 (incompressible, viscous stress neglected), constant
     closing speed hdot < 0 from h0, front X = X0 h0/h:
 
         p(x) = (2 lambda / (h v0^(m-1))) (|hdot|/h)^m (X^(m+1) - x^(m+1)) / (m+1),  x < X,
@@ -296,29 +317,34 @@ def synthesize(lam=PAPER["lambda"], m=PAPER["m"], v0=PAPER["v0"], *, h0=4.5e-3, 
     return times, h, x, p
 
 
-def run(csv_paths, outdir, *, refine=True, **options) -> FitResult:
+def run(csv_paths, outdir, *, refine=True, flags=None, **options) -> FitResult:
     """Read one or several trial CSVs, fit, write ``friction_fit.{yaml,txt,png}`` into ``outdir``.
 
     ``options``: dp_min (default "5 bar"), p_covered ("1 bar"), v0 ("1 mm/s"),
-    as strings with units.
+    as strings with units. ``flags``: how messages name the options (the command line's
+    :data:`FLAGS`; default the keywords).
     """
     known = {}
     for key, text in options.items():
         if key not in OPTIONS:
             raise InputError(f"unknown option; expected one of {', '.join(OPTIONS)}", key=key)
+        flag = (flags or {}).get(key, key)
         try:
             known[key] = units.parse(text, OPTIONS[key][1])
         except ValueError as exc:
-            raise InputError(str(exc), key=key) from None
+            raise InputError(str(exc), key=flag) from None
         if key == "v0" and known[key] <= 0:
-            raise InputError(f"the reference velocity must be positive, got {text!r}", key="--v0")
+            raise InputError(f"the reference velocity must be positive, got {text!r}",
+                             key=(flags or {}).get(key, "--v0"))
         if known[key] < 0:
-            raise InputError(f"expected a pressure of 0 or more, got {text!r}", key=key)
+            raise InputError(f"expected a pressure of 0 or more, got {text!r}", key=flag)
     paths = [csv_paths] if isinstance(csv_paths, (str, Path)) else list(csv_paths)
     trials = [read(p) for p in paths]
+    where = ", ".join(str(p) for p in paths)
     try:
-        result = fit_trials(trials, refine=refine, names=[Path(p).name for p in paths], **known)
+        result = fit_trials(trials, refine=refine, names=[Path(p).name for p in paths],
+                            source=where, **known)
     except ValueError as exc:  # too few usable pairs: say which files
-        raise InputError(str(exc), file=", ".join(str(p) for p in paths)) from None
+        raise InputError(f"{exc}; nothing was written", file=where) from None
     result.write(outdir)
     return result

@@ -13,6 +13,44 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import yaml  # noqa: E402
 
+from foamsmc.errors import InputError  # noqa: E402
+
+
+def check_fragment(fragment: dict, files) -> None:
+    """Every fitted value of a card fragment within the material card's own bounds
+    (foamsmc.config.material: n in (0, 1], m in (0, 2], a finite positive conductivity of at
+    most 1000 W/(m K), a monotonic EOS table, ...), checked before anything is written: a fit
+    that runs outside them was not determined by its data. ``files``: the data, for the
+    message (a path or a list of paths)."""
+    import pydantic
+
+    from foamsmc.config import material as card
+    models = {"viscosity": card.Viscosity, "compaction": card.Compaction,
+              "friction": card.Friction, "thermal": card.Thermal}
+    where = _where(files)
+    for section, values in fragment.items():
+        try:
+            models[section].model_validate(values)
+        except pydantic.ValidationError as exc:
+            e = exc.errors()[0]
+            key = ".".join([section, *map(str, e["loc"])])
+            msg = e["msg"].removeprefix("Value error, ")
+            raise InputError(f"the fit gives {key} = {e.get('input')!r}, which a material card "
+                             f"refuses ({msg}): the data do not determine it; nothing was "
+                             "written", file=where) from None
+
+
+def _where(files) -> str | None:
+    if files is None or isinstance(files, (str, Path)):
+        return None if files is None else str(files)
+    return ", ".join(map(str, files))
+
+
+def undetermined(what: str, files) -> InputError:
+    """The InputError of data that cannot determine ``what`` (nothing is written); ``files``:
+    the data (a path, a list of them, or None)."""
+    return InputError(f"{what}; nothing was written", file=_where(files))
+
 
 @dataclasses.dataclass
 class FitResult:

@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from foamsmc import units
-from foamsmc.characterization.report import FitResult
+from foamsmc.characterization.report import FitResult, check_fragment, undetermined
 from foamsmc.errors import InputError
 from foamsmc.materials.viscosity import cross_wlf, zero_shear_viscosity
 from foamsmc.tables import read_csv
@@ -32,12 +32,23 @@ PAPER = {"D1": 72e3, "shear_rate_0": 0.1, "n": 0.385, "T_star": 313.88,
 NAMES = ("D1", "n", "T_star", "alpha1", "alpha2")
 COLUMNS = ["temperature_C", "specimen", "shear_rate_1_per_s", "viscosity_kPa_s"]
 
+#: What the data must hold for the fit to determine its parameters (docs/refuses.md): at every
+#: temperature the Cross curve (eta0(T) and n) from MIN_SHEAR_RATES shear rates spanning a
+#: factor of SHEAR_RATE_SPAN; the WLF terms (T*, alpha1, alpha2 beside D1) from
+#: MIN_TEMPERATURES temperatures at least TEMPERATURE_STEP apart.
+MIN_SHEAR_RATES = 3
+SHEAR_RATE_SPAN = 2.0
+MIN_TEMPERATURES = 3
+TEMPERATURE_STEP = 1.0          # K
+
+#: Columns that must be positive, and temperatures above absolute zero.
+POSITIVE = {"temperature_C": (-273.15, "absolute zero"), "shear_rate_1_per_s": (0.0, "zero"),
+            "viscosity_kPa_s": (0.0, "zero")}
+
 
 def read(path: str | Path) -> dict[str, np.ndarray]:
     """Measurements in SI: T (K), specimen, shear_rate (1/s), eta (Pa s)."""
-    c = read_csv(path, COLUMNS)
-    if np.any(c["shear_rate_1_per_s"] <= 0) or np.any(c["viscosity_kPa_s"] <= 0):
-        raise InputError("shear rates and viscosities must be positive", file=str(path))
+    c = read_csv(path, COLUMNS, greater_than=POSITIVE)
     return {"T": c["temperature_C"] + 273.15, "specimen": c["specimen"],
             "shear_rate": c["shear_rate_1_per_s"], "eta": c["viscosity_kPa_s"] * 1e3}
 
@@ -58,14 +69,48 @@ def _model(theta, shear_rate, T, shear_rate_0):
     return cross_wlf(shear_rate, T, D1, shear_rate_0, n, T_star, a1, a2)
 
 
+def check_data(T, shear_rate, source=None) -> None:
+    """Refuse data that cannot determine the fit (InputError naming ``source``): fewer than
+    :data:`MIN_TEMPERATURES` temperatures, or a temperature with fewer than
+    :data:`MIN_SHEAR_RATES` shear rates spanning less than :data:`SHEAR_RATE_SPAN`."""
+    T, shear_rate = np.asarray(T, dtype=float), np.asarray(shear_rate, dtype=float)
+    if T.size == 0:
+        raise undetermined("no measurements", source)
+    if np.any(T <= 0):
+        raise undetermined("a temperature at or below absolute zero", source)
+    for t in np.unique(np.round(T, 6)):
+        g = np.unique(np.round(shear_rate[np.isclose(T, t)], 9))
+        if g.size < MIN_SHEAR_RATES or g.max() / g.min() < SHEAR_RATE_SPAN:
+            raise undetermined(
+                f"at {t - 273.15:g} degC the data hold {g.size} shear rate(s)"
+                + (f" ({g.min():g} to {g.max():g} 1/s)" if g.size > 1 else "")
+                + f": the curve's zero-shear viscosity and n need at least {MIN_SHEAR_RATES} "
+                f"shear rates spanning a factor of {SHEAR_RATE_SPAN:g} at every temperature",
+                source)
+    temps = np.unique(np.round(T, 6))
+    groups = 1 + int(np.sum(np.diff(temps) >= TEMPERATURE_STEP))
+    if groups < MIN_TEMPERATURES:
+        shown = ", ".join(f"{t - 273.15:g}" for t in temps[:6]) + (" ..." if temps.size > 6 else "")
+        raise undetermined(
+            f"{groups} temperature(s) ({shown} degC): T_star, alpha1 and alpha2 need "
+            f"measurements at {MIN_TEMPERATURES} or more temperatures at least "
+            f"{TEMPERATURE_STEP:g} K apart", source)
+
+
 def fit(T, shear_rate, eta, shear_rate_0: float = 0.1,
-        paper_curve: dict | None = None) -> FitResult:
+        paper_curve: dict | None = None, source=None) -> FitResult:
     """Fit D1, n, T*, alpha1, alpha2 (SI) by the normalised least squares of the module docstring.
 
     T (K), shear_rate (1/s), eta (Pa s): all measurements, all specimens.
     paper_curve: optional {"T", "shear_rate", "eta"} of the paper's plotted fit, for the figure
-    and the report's comparison.
+    and the report's comparison. source: the data's file, for the messages.
+    Data that cannot determine the parameters (:func:`check_data`), a fit that ends on the
+    edge of its search range, or parameters a card refuses: InputError, nothing fitted.
     """
+    check_data(T, shear_rate, source)
+    if not (np.isfinite(shear_rate_0) and shear_rate_0 > 0):
+        raise InputError(f"expected a positive shear rate, got {shear_rate_0!r}",
+                         key="--shear-rate-0")
     Tm, gm, mean, std = specimen_means(T, shear_rate, eta)
     temps = np.unique(Tm)
     # A generic start, not the paper's answer: middle temperature, a Cross slope of 0.5.
@@ -85,6 +130,18 @@ def fit(T, shear_rate, eta, shear_rate_0: float = 0.1,
     theta = (float(np.exp(sol.x[0])), *map(float, sol.x[1:]))
     params = dict(zip(NAMES, theta)) | {"shear_rate_0": shear_rate_0}
     rms = float(np.sqrt(np.mean(sol.fun ** 2)))
+    if not (np.all(np.isfinite(sol.x)) and np.isfinite(rms)):
+        raise undetermined("the fit of the viscosity does not converge to finite values", source)
+    span = hi - lo
+    for i, name in enumerate(NAMES):
+        at_low = sol.x[i] - lo[i] <= 1e-6 * span[i]
+        at_high = hi[i] - sol.x[i] <= 1e-6 * span[i] and name != "n"   # n = 1: Newtonian
+        if at_low or at_high:
+            edge = [np.exp(lo[0]), lo[1], lo[2] - 273.15, lo[3], lo[4]][i] if at_low else \
+                [np.exp(hi[0]), hi[1], hi[2] - 273.15, hi[3], hi[4]][i]
+            raise undetermined(f"the fit runs to the edge of its search range, {name} = "
+                               f"{edge:g}{' degC' if name == 'T_star' else ''}: the data do not "
+                               f"determine {name}", source)
     sv = np.linalg.svd(sol.jac, compute_uv=False)
 
     fragment = {"viscosity": {
@@ -96,6 +153,7 @@ def fit(T, shear_rate, eta, shear_rate_0: float = 0.1,
         "alpha1": round(params["alpha1"], 7),
         "alpha2": f"{params['alpha2']:.7g} K",
     }}
+    check_fragment(fragment, source)
     dev = None
     if paper_curve is not None:
         pred = _model(theta, paper_curve["shear_rate"], paper_curve["T"], shear_rate_0)
@@ -165,7 +223,8 @@ def _figure(T, g, eta, Tm, gm, mean, std, theta, g0, paper_curve):
 
 def read_paper_curve(path: str | Path) -> dict[str, np.ndarray]:
     """The paper's plotted fit (temperature_C, shear_rate_1_per_s, viscosity_kPa_s) in SI."""
-    c = read_csv(path, ["temperature_C", "shear_rate_1_per_s", "viscosity_kPa_s"])
+    c = read_csv(path, ["temperature_C", "shear_rate_1_per_s", "viscosity_kPa_s"],
+                 greater_than=POSITIVE)
     return {"T": c["temperature_C"] + 273.15, "shear_rate": c["shear_rate_1_per_s"],
             "eta": c["viscosity_kPa_s"] * 1e3}
 
@@ -175,6 +234,6 @@ def run(path: str | Path, outdir: str | Path, paper_curve: str | Path | None = N
     """Read the measurements (and optionally the paper's curve), fit, write the outputs."""
     d = read(path)
     curve = read_paper_curve(paper_curve) if paper_curve else None
-    result = fit(d["T"], d["shear_rate"], d["eta"], shear_rate_0, curve)
+    result = fit(d["T"], d["shear_rate"], d["eta"], shear_rate_0, curve, source=str(path))
     result.write(outdir)
     return result

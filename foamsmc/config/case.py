@@ -17,7 +17,7 @@ import pydantic
 
 from foamsmc import units
 from foamsmc.config.material import Material, card_path
-from foamsmc.config.quantity import Q, Strict
+from foamsmc.config.quantity import Count, Flag, Number, Q, Strict
 from foamsmc.config.yamlio import Document, KeyValueError
 from foamsmc.errors import InputError
 
@@ -27,6 +27,10 @@ from foamsmc.errors import InputError
 TOOL = 10.0
 TEMPERATURE = (173.15, 673.15)
 HOUR = 3600.0
+#: Bounds of the numerics (docs/refuses.md): the largest meshes a workstation solves, time
+#: steps from a nanosecond (a press acts within milliseconds) to a second.
+FOAM_CELLS = 5_000_000
+WRITES = 100_000
 
 
 class Sensor(Strict):
@@ -41,7 +45,7 @@ class Geometry(Strict):
     tool_width: Q("length", gt=0, plausible=(None, TOOL))
     stack_length: Q("length", gt=0, plausible=(None, TOOL))
     stack_height: Q("length", gt=0, plausible=(None, 0.2))
-    sensors: dict[str, Sensor] = {}
+    sensors: dict[str, Sensor] = pydantic.Field(default={}, max_length=1000)
 
     @pydantic.field_validator("sensors", mode="before")
     @classmethod
@@ -87,18 +91,18 @@ class Process(Strict):
 class ContinuousPI(Strict):
     """Time-step independent PI on the closing speed (see foamsmc.press)."""
 
-    K_p: float = pydantic.Field(default=0.5, ge=0)
-    T_i: Q("time", gt=0, plausible=(None, HOUR)) = 0.05
+    K_p: Number(ge=0, le=100) = 0.5
+    T_i: Q("time", gt=0, plausible=(1e-6, HOUR)) = 0.05
 
 
 class Press(Strict):
     profile: list[tuple[Q("length", ge=0, plausible=(None, 1.0)),
-                        Q("velocity", plausible=(-1.0, None))]]
+                        Q("velocity", plausible=(-1.0, None))]] = pydantic.Field(max_length=1000)
     max_force: Q("force", gt=0, plausible=(None, 1e9))
     controller: Literal["exact", "pi", "pi_paper"] = "exact"
-    control_period: Q("time", gt=0, plausible=(None, 10.0)) = 0.01
-    P_p: float = 0.5
-    P_i: float = 0.5
+    control_period: Q("time", gt=0, plausible=(1e-6, 10.0)) = 0.01
+    P_p: Number(ge=0, le=100) = 0.5          # dimensionless, per control period
+    P_i: Number(ge=0, le=1e4) = 0.5          # 1/s
     pi: ContinuousPI = ContinuousPI()
 
     @pydantic.field_validator("profile")
@@ -126,7 +130,7 @@ class Fibers(Strict):
     ``initial_orientation``: ``planar_isotropic`` (A = diag(1/2, 1/2, 0)), or a CSV file of
     orientation tensors at points (columns :data:`ORIENTATION_COLUMNS`, relative to the case
     file), mapped to each smcFoam cell from its nearest point (the 1D model starts planar
-    isotropic only)."""
+    isotropic only).  Every row must be an orientation tensor (:func:`check_orientation`)."""
 
     initial_orientation: str = "planar_isotropic"
 
@@ -137,24 +141,72 @@ class Fibers(Strict):
             return v
         if not v.endswith(".csv"):
             raise ValueError(f"expected planar_isotropic or a .csv file of orientation tensors "
-                             f"(columns {', '.join(ORIENTATION_COLUMNS)}), got {v!r}")
+                             f"(columns {', '.join(ORIENTATION_COLUMNS)}), got {v[:100]!r}")
         if not Path(v).is_file():
-            raise ValueError(f"no such file {v}")
+            raise ValueError(f"{v} is a folder" if Path(v).is_dir() else
+                             f"{v} is not a regular file" if Path(v).exists() else
+                             f"no such file {v}")
+        check_orientation(v)
         return v
+
+
+#: How far an orientation file's tensor may be from one (its eigenvalues in [0, 1], its trace
+#: 1): rounding of the digits written, not a tensor to be projected onto one.
+ORIENTATION_TOLERANCE = 1e-6
+
+
+def check_orientation(path: str | Path) -> None:
+    """Refuse an orientation file with a row that is not an orientation tensor (eigenvalues
+    within [0, 1] and trace 1 to :data:`ORIENTATION_TOLERANCE`), naming the file and line."""
+    import numpy as np
+
+    from foamsmc.config.files import csv_table
+    from foamsmc.tables import read_csv
+
+    lines = csv_table(path, "an orientation file", ",".join(ORIENTATION_COLUMNS))
+    t = read_csv(path, ORIENTATION_COLUMNS)
+    A = np.empty((len(t["x"]), 3, 3))
+    for name, (i, j) in zip(ORIENTATION_COLUMNS[3:], ORIENTATION_COMPONENTS):
+        A[:, i, j] = A[:, j, i] = t[name]
+    tol = ORIENTATION_TOLERANCE
+    with np.errstate(all="ignore"):
+        trace = np.trace(A, axis1=1, axis2=2)
+        eig = np.linalg.eigvalsh(A)                      # ascending
+    bad = ((np.abs(trace - 1) > tol) | (eig[:, 0] < -tol) | (eig[:, -1] > 1 + tol)
+           | ~np.all(np.isfinite(eig), axis=1))
+    if not np.any(bad):
+        return
+    k = int(np.argmax(bad))
+    got = (f"trace of A is {trace[k]:.6g}" if abs(trace[k] - 1) > tol else
+           f"eigenvalues of A are {', '.join(f'{e:.6g}' for e in eig[k])}")
+    raise InputError(f"{got}: expected an orientation tensor, symmetric with eigenvalues "
+                     f"within [0, 1] and trace A11 + A22 + A33 = 1 (to {tol:g}; rows that are "
+                     f"not: {int(np.count_nonzero(bad))} of {len(bad)})",
+                     file=str(path), line=lines[k] if k < len(lines) else None)
 
 
 class OneD(Strict):
     """Numerics of the 1D model (foamsmc.oned)."""
 
-    cells: int = pydantic.Field(default=80, ge=4)
+    cells: Count(ge=4, le=5000) = 80         # the stretched grid's Jacobian is dense: 1000
     grid: Literal["lagrangian", "stretched"] = "lagrangian"
     temperature: Literal["dirichlet", "conduction"] = "conduction"
-    thickness_cells: int = pydantic.Field(default=40, ge=4)
+    thickness_cells: Count(ge=4, le=1000) = 40
     viscosity_average: Literal["temperature", "viscosity"] = "temperature"
-    dt_max: Q("time", gt=0) = 0.05
-    dt_min: Q("time", gt=0) = 1e-6
-    change_tolerance: float = pydantic.Field(default=0.005, gt=0)
-    inertia: bool = False
+    dt_max: Q("time", gt=0, plausible=(1e-6, 1.0)) = 0.05
+    dt_min: Q("time", gt=0, plausible=(1e-12, 1.0)) = 1e-6
+    change_tolerance: Number(gt=0, le=0.5) = 0.005
+    inertia: Flag = False
+
+    @pydantic.model_validator(mode="after")
+    def _check(self):
+        if self.dt_min > self.dt_max:
+            raise KeyValueError("dt_min", f"dt_min ({self.dt_min:g} s) exceeds dt_max "
+                                f"({self.dt_max:g} s): expected dt_min <= dt_max")
+        if self.grid == "stretched" and self.cells > 1000:
+            raise KeyValueError("cells", f"{self.cells} cells on the stretched grid: expected "
+                                "at most 1000 (its Jacobian is dense, cells x cells)")
+        return self
 
 
 class Foam(Strict):
@@ -167,37 +219,37 @@ class Foam(Strict):
 
     dimension: Literal["2d", "3d"] = "2d"
     strip_width: Q("length", gt=0, plausible=(None, TOOL)) = 0.05
-    cells_x: int = pydantic.Field(default=160, ge=2)
-    cells_z: int = pydantic.Field(default=8, ge=2)
-    cells_y: int = pydantic.Field(default=10, ge=1)        # 3d only; 2d has one cell
-    max_courant: float = pydantic.Field(default=0.5, gt=0, le=1)
-    delta_t: Q("time", gt=0, plausible=(None, 1.0)) = 1e-4       # initial step
-    max_delta_t: Q("time", gt=0, plausible=(None, 1.0)) = 1e-3
+    cells_x: Count(ge=2, le=20_000) = 160
+    cells_z: Count(ge=2, le=1000) = 8
+    cells_y: Count(ge=1, le=1000) = 10                     # 3d only; 2d has one cell
+    max_courant: Number(gt=0, le=1) = 0.5
+    delta_t: Q("time", gt=0, plausible=(1e-9, 1.0)) = 1e-4       # initial step
+    max_delta_t: Q("time", gt=0, plausible=(1e-9, 1.0)) = 1e-3
     # the largest step once the paste's front has reached the tool's end (the hold: the charge
     # at rest, its pressure relaxing); default max_delta_t
-    max_delta_t_filled: Optional[Q("time", gt=0, plausible=(None, 1.0))] = None
-    outer_correctors: int = pydantic.Field(default=60, ge=1)  # PIMPLE cap per time step
-    force_tolerance: float = pydantic.Field(default=1e-3, ge=0, lt=1)  # F change over 5 its
+    max_delta_t_filled: Optional[Q("time", gt=0, plausible=(1e-9, 1.0))] = None
+    outer_correctors: Count(ge=1, le=1000) = 60           # PIMPLE cap per time step
+    force_tolerance: Number(ge=0, lt=1) = 1e-3           # F change over 5 its
     # the SMC compacts by the card's EOS (false: incompressible, the exact solutions' SMC)
-    compaction: bool = True
+    compaction: Flag = True
     # under-relaxation of p_rgh per outer iteration (U's is set per cell, see fvSolution)
-    pressure_relaxation: float = pydantic.Field(default=0.3, gt=0, le=1)
+    pressure_relaxation: Number(gt=0, le=1) = 0.3
     # the shear-thinning viscosity relaxed geometrically between outer iterations (1: not)
-    viscosity_relaxation: float = pydantic.Field(default=1.0, gt=0, le=1)
+    viscosity_relaxation: Number(gt=0, le=1) = 1.0
     end_after_switch: Optional[Q("time", gt=0, plausible=(None, HOUR))] = None    # default output.end_after_switch
     # how the press estimates dF/dhdot after the switch (pressController.H, docs/press.md)
     press_sensitivity: Literal["proportional", "secant"] = "proportional"
-    write_interval: Q("time", gt=0) = 0.1
+    write_interval: Q("time", gt=0, plausible=(1e-6, HOUR)) = 0.1
     # the fields' format in the time folders: binary is smaller and faster to write and read
     # (foamsmc reads both; docs/foam.md), ascii readable in an editor
     write_format: Literal["ascii", "binary"] = "ascii"
-    processors: int = pydantic.Field(default=1, ge=1)
-    vent_fraction: float = pydantic.Field(default=0.25, gt=0, lt=1)
+    processors: Count(ge=1, le=1024) = 1
+    vent_fraction: Number(gt=0, lt=1) = 0.25
     # the run ends when less of the vent is open (the tool is full); 0: never, the hold after
     # filling (the default with compaction: the compressible SMC carries the force); 0.5
     # without (the incompressible SMC cannot be squeezed once the vent is shut)
-    vent_open_to_end: Optional[float] = pydantic.Field(default=None, ge=0, lt=1)
-    air_viscosity: Q("kinematic viscosity", gt=0) = 1e-3
+    vent_open_to_end: Optional[Number(ge=0, lt=1)] = None
+    air_viscosity: Q("kinematic viscosity", gt=0, plausible=(1e-7, 1.0)) = 1e-3
     # the air incompressible, or (experimental: the serial 75 % trial runs through, 2 ranks and
     # the 25 % trial diverge after the fill) an isothermal ideal gas that the press squeezes
     # where the paste closes it in (at the vent, behind a folding front; docs/foam.md)
@@ -208,6 +260,15 @@ class Foam(Strict):
         if self.delta_t > self.max_delta_t:
             raise ValueError(f"delta_t ({self.delta_t:g} s) exceeds max_delta_t "
                              f"({self.max_delta_t:g} s)")
+        cells = self.cells_x * self.cells_z * (self.cells_y if self.dimension == "3d" else 1)
+        if cells > FOAM_CELLS:
+            raise ValueError(f"cells_x x cells_z{' x cells_y' if self.dimension == '3d' else ''}"
+                             f" = {cells} cells: expected at most {FOAM_CELLS} (the largest "
+                             "mesh a workstation solves, docs/refuses.md)")
+        if self.processors > self.cells_x:
+            raise KeyValueError("processors", f"{self.processors} processors for "
+                                f"{self.cells_x} cells along the flow: expected at most one "
+                                "processor per cell (the mesh is sliced along x)")
         if self.vent_open_to_end is None:
             # resolved once here (the model is frozen)
             object.__setattr__(self, "vent_open_to_end", 0.0 if self.compaction else 0.5)
@@ -235,28 +296,28 @@ class Bundles(Strict):
     (1 = the bottom one) are tagged, like the paper's coloured centre sheet.  ``seed`` makes a
     population reproducible."""
 
-    segment_length: Q("length", gt=0) = 2.5e-3
-    sheets: int = pydantic.Field(default=4, ge=1)
-    tagged: list[int] = []
-    seed: int = 0
+    segment_length: Q("length", gt=0, plausible=(1e-5, 1.0)) = 2.5e-3
+    sheets: Count(ge=1, le=1000) = 4
+    tagged: list[Count(ge=1, le=1000)] = pydantic.Field(default=[], max_length=1000)
+    seed: Count(ge=0, le=2**32 - 1) = 0      # numpy's seeds
     # aspect ratio in the slender-body drag (model.md §5): the whole bundle's or a segment's
     drag_aspect_ratio: Literal["bundle", "segment"] = "bundle"
     # two_way: the drag's reaction acts on the matrix; one_way: the bundles only follow it
     coupling: Literal["two_way", "one_way"] = "two_way"
     # bundle-bundle contact: no interpenetration (rigid normal penalty) and lubrication of
     # the matrix film between close bundles (model.md §5, libsmc bundleContact)
-    contact: bool = True
-    lubrication: bool = True
+    contact: Flag = True
+    lubrication: Flag = True
     # normal penalty per contact (N/m), f = k delta beyond the initial overlap; none: rigid.
     # A dense random stack cannot compact against rigid contacts (its straight segments do
     # not bend over their crossings); a bundle bending between them, 48 EI/L^3, is 1e3 - 2e4
     # N/m (docs/bundles.md)
-    contact_stiffness: Optional[Q("stiffness", gt=0)] = None
+    contact_stiffness: Optional[Q("stiffness", gt=0, plausible=(None, 1e9))] = None
     # the contact's projected Gauss-Seidel sweeps per step at most, and the over-relaxation
     # of each pair's correction (1: Gauss-Seidel; 1.5 halves the overlap left on the laid
     # 75 % stack at the same cost, docs/bundles.md)
-    contact_sweeps: int = pydantic.Field(default=20, ge=1, le=1000)
-    contact_over_relaxation: float = pydantic.Field(default=1.5, gt=0, lt=2)
+    contact_sweeps: Count(ge=1, le=1000) = 20
+    contact_over_relaxation: Number(gt=0, lt=2) = 1.5
 
     @pydantic.model_validator(mode="after")
     def _tags(self):
@@ -275,7 +336,8 @@ class Numerics(Strict):
 class Output(Strict):
     end_after_switch: Q("time", gt=0, plausible=(None, HOUR)) = 8.0
     max_time: Q("time", gt=0, plausible=(None, 24 * HOUR)) = 60.0
-    profile_times: list[Q("time")] = [-1.0, 0.0, 0.5, 1.0, 2.0, 8.0]
+    profile_times: list[Q("time", plausible=(-24 * HOUR, 24 * HOUR))] = pydantic.Field(
+        default=[-1.0, 0.0, 0.5, 1.0, 2.0, 8.0], max_length=1000)
 
 
 class Case(Strict):
@@ -286,7 +348,7 @@ class Case(Strict):
     process: Process
     press: Press
     fibers: Fibers = Fibers()
-    bundles: Optional[Bundles] = None          # resolved bundles (issue 6); off unless given
+    bundles: Optional[Bundles] = None          # resolved bundles; off unless given
     numerics: Numerics = Numerics()
     output: Output = Output()
     _file: str | None = pydantic.PrivateAttr(default=None)
@@ -313,6 +375,12 @@ class Case(Strict):
                                 f"a bundle {t * 1e3:g} mm thick does not fit in the stack "
                                 f"({h0 * 1e3:g} mm high): expected a thickness below the stack "
                                 "height")
+        writes = self.output.max_time / self.numerics.foam.write_interval
+        if writes > WRITES:
+            raise KeyValueError("numerics.foam.write_interval",
+                                f"a write every {self.numerics.foam.write_interval:g} s over "
+                                f"output.max_time = {self.output.max_time:g} s is {writes:.3g} "
+                                f"time folders: expected at most {WRITES}")
         if self.bundles is not None:
             n = self.material.fibers.length / self.bundles.segment_length
             if abs(n - round(n)) > 1e-6 or round(n) < 1:
@@ -327,15 +395,32 @@ class Case(Strict):
 
 
 def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
-    """Read a case YAML, resolve its material card, apply overrides and validate."""
+    """Read a case YAML, resolve its material card, apply overrides and validate.
+
+    A card named by the case (or by ``--set material=NAME``) that cannot be found is refused
+    naming the case file and the key ``material``; the card's own errors name the card."""
     path = Path(path)
     doc = Document.read(path)
     base = path.parent
+    overrides = list(overrides or [])
     material = doc.data.get("material")
+    origin = {"file": str(path), "key": "material", "line": doc.line(("material",))}
+    note = ""
+    for item in [o for o in overrides if o.partition("=")[0].strip() == "material"]:
+        value = doc.value(item)          # another card by name: found before the other --set
+        if isinstance(value, str) or value is None:
+            material, note, origin["line"] = value or "", f" (from --set {item})", None
+            overrides.remove(item)
     card_dir = base
     if isinstance(material, str):  # a card by name or path: splice it in so --set reaches it
         p = Path(material)
-        card = card_path(base / p if (base / p).exists() else material)
+        try:
+            card = card_path(base / p if material.strip() and (base / p).exists() else material)
+            if not card.is_file():
+                raise InputError(f"{card} is not a regular file" if card.exists() else
+                                 f"no such card file {card}")
+        except InputError as exc:
+            raise InputError(exc.reason + note, **origin) from None
         card_doc = Document.read(card)
         doc.data["material"] = card_doc.data
         doc.spliced[("material",)] = card_doc

@@ -16,8 +16,8 @@ import numpy as np
 import pydantic
 
 from foamsmc import units
-from foamsmc.config.quantity import Q, Strict
-from foamsmc.config.yamlio import Document
+from foamsmc.config.quantity import Count, Number, Q, Strict
+from foamsmc.config.yamlio import Document, KeyValueError
 from foamsmc.errors import InputError
 from foamsmc.materials import compaction, friction, viscosity
 from foamsmc.orientation.closures import CLOSURES
@@ -25,17 +25,23 @@ from foamsmc.orientation.closures import CLOSURES
 CARDS = Path(__file__).resolve().parent.parent / "cards"
 DEFAULT_CARD = "UPPH-GF-SMC"
 
+#: Plausible ranges (SI) of the card's quantities that no physical SMC leaves (docs/refuses.md).
+T_STAR = (73.15, 673.15)             # -200 ... 400 degC
+EOS_STRAIN = -5.0                    # h/h0 = 0.7 %: far beyond any compaction
+EOS_PRESSURE = 1e10                  # 100 kbar
+EOS_ROWS = 10_000
+
 
 class Viscosity(Strict):
     """Cross-WLF-like paste viscosity (model.md §1.1)."""
 
     model: Literal["cross_wlf"] = "cross_wlf"
-    D1: Q("viscosity", gt=0)
-    shear_rate_0: Q("rate", gt=0)
-    n: float = pydantic.Field(gt=0, le=1)
-    T_star: Q("temperature")
-    alpha1: float = pydantic.Field(ge=0)
-    alpha2: Q("temperature difference", gt=0)
+    D1: Q("viscosity", gt=0, plausible=(1e-3, 1e10))
+    shear_rate_0: Q("rate", gt=0, plausible=(None, 1e6))
+    n: Number(gt=0, le=1)
+    T_star: Q("temperature", plausible=T_STAR)
+    alpha1: Number(ge=0, le=100)
+    alpha2: Q("temperature difference", gt=0, plausible=(None, 1000.0))
 
     def __call__(self, shear_rate, T):
         """eta(gamma_dot [1/s], T [K]) in Pa s."""
@@ -47,8 +53,8 @@ class EOSTable(Strict):
     """One compaction table: inline columns, or a CSV file (hencky_strain, pressure_<unit>)."""
 
     source: str = ""
-    hencky_strain: list[float] | None = None
-    pressure: list[float] | None = None
+    hencky_strain: list[Number()] | None = pydantic.Field(default=None, max_length=EOS_ROWS)
+    pressure: list[Number()] | None = pydantic.Field(default=None, max_length=EOS_ROWS)
     pressure_unit: str = "bar"
     file: str | None = None
 
@@ -67,8 +73,10 @@ class EOSTable(Strict):
         if self.file is None:
             scale = units.parse(f"1 {self.pressure_unit}", "pressure")
             return np.asarray(self.hencky_strain), np.asarray(self.pressure) * scale
+        from foamsmc.config.files import csv_table
         from foamsmc.tables import read_csv
         path = Path(self.file) if base is None else base / self.file
+        csv_table(path, "a compaction table", "hencky_strain,pressure_bar")
         cols = read_csv(path, ["hencky_strain"], prefix_columns=["pressure_"])
         name = next(c for c in cols if c.startswith("pressure_"))
         try:
@@ -83,8 +91,8 @@ class Compaction(Strict):
 
     table: str
     interpolation: Literal["pchip", "linear"] = "pchip"
-    tension_modulus: Q("pressure", ge=0) = 0.0
-    tables: dict[str, EOSTable]
+    tension_modulus: Q("pressure", ge=0, plausible=(None, 1e11)) = 0.0
+    tables: dict[str, EOSTable] = pydantic.Field(max_length=100)
 
     @pydantic.model_validator(mode="after")
     def _check(self, info: pydantic.ValidationInfo):
@@ -94,9 +102,20 @@ class Compaction(Strict):
         base = (info.context or {}).get("base")
         for name, t in self.tables.items():
             try:
-                compaction.check_table(*t.arrays(base))
+                E, p = compaction.check_table(*t.arrays(base))
+                if E.size > EOS_ROWS:
+                    raise ValueError(f"{E.size} rows: expected at most {EOS_ROWS}")
+                if E.min() < EOS_STRAIN:
+                    raise ValueError(f"a Hencky strain of {E.min():g}: expected at least "
+                                     f"{EOS_STRAIN:g} (h/h0 = {math.exp(EOS_STRAIN):.2g}; a "
+                                     "unit slip?)")
+                if p.max() > EOS_PRESSURE:
+                    raise ValueError(f"a pressure of {units.format(p.max(), 'bar', 4)}: "
+                                     f"expected at most {units.format(EOS_PRESSURE, 'bar', 4)} "
+                                     "(a unit slip?)")
             except ValueError as exc:
-                raise ValueError(f"table '{name}': {exc}") from None
+                raise KeyValueError(f"tables.{name}" + (".file" if t.file is not None else ""),
+                                    str(exc)) from None
         return self
 
     def eos(self, base: Path | None = None) -> compaction.CompactionEOS:
@@ -114,10 +133,11 @@ class Friction(Strict):
 
     model_config = pydantic.ConfigDict(populate_by_name=True)
     model: Literal["power_law"] = "power_law"
-    lambda_: Q("friction coefficient", ge=0) = pydantic.Field(alias="lambda")
-    m: float = pydantic.Field(gt=0, le=2)
-    v0: Q("velocity", gt=0)
-    v_floor: Q("velocity", gt=0) | None = None
+    lambda_: Q("friction coefficient", ge=0, plausible=(None, 1e12)) = pydantic.Field(
+        alias="lambda")
+    m: Number(gt=0, le=2)
+    v0: Q("velocity", gt=0, plausible=(None, 1.0))
+    v_floor: Q("velocity", gt=0, plausible=(None, 1.0)) | None = None
 
     def stress(self, v_s):
         """Friction shear stress (Pa) at slip velocity v_s (m/s)."""
@@ -129,22 +149,22 @@ class Thermal(Strict):
 
     specific_heat: Q("specific heat", gt=0, plausible=(100.0, 1e5))
     conductivity: Q("conductivity", gt=0, plausible=(None, 1e3))
-    gap_conductance: Q("heat transfer coefficient", gt=0)
+    gap_conductance: Q("heat transfer coefficient", gt=0, plausible=(None, 1e6))
 
 
 class Fibers(Strict):
     """Glass-fiber bundles and their orientation model (model.md §1.4)."""
 
-    volume_fraction: float = pydantic.Field(gt=0, lt=1)
+    volume_fraction: Number(gt=0, lt=1)
     length: Q("length", gt=0, plausible=(None, 1.0))
     bundle_area: Q("area", gt=0, plausible=(None, 1e-4))
     # a flat bundle's (tape's) thickness: the contact distance of the laid stack (docs/bundles.md);
     # none: the population is left as drawn
     bundle_thickness: Optional[Q("length", gt=0, plausible=(None, 0.01))] = None
-    aspect_ratio: float | None = pydantic.Field(default=None, gt=1)
-    youngs_modulus: Q("pressure", gt=0)
-    shape_factor: float = pydantic.Field(default=1.0, ge=-1, le=1)
-    interaction: float = pydantic.Field(default=0.0, ge=0)
+    aspect_ratio: Number(gt=1, le=1e5) | None = None
+    youngs_modulus: Q("pressure", gt=0, plausible=(1e8, 1e12))
+    shape_factor: Number(ge=-1, le=1) = 1.0
+    interaction: Number(ge=0, le=1) = 0.0
     closure: str = "ibof"
 
     @pydantic.field_validator("closure")
@@ -190,16 +210,27 @@ class Material(Strict):
 
 
 def card_path(name_or_path: str | Path) -> Path:
-    """Path of a built-in card by name, or the given path."""
+    """Path of a built-in card by name, or the given path (an InputError saying what is
+    expected when it is neither: a folder, an empty name, a card that does not exist)."""
+    text = str(name_or_path)
+    known = ", ".join(sorted(c.stem for c in CARDS.glob("*.yaml")))
+    expected = f"expected a built-in card ({known}) or the path of a .yaml card"
+    if not text.strip():
+        raise InputError(f"an empty card name: {expected}")
     p = Path(name_or_path)
+    if p.is_dir():
+        raise InputError(f"{_cut(text)} is a folder, not a card: {expected}")
     if p.suffix in (".yaml", ".yml") or p.exists():
         return p
-    builtin = CARDS / f"{name_or_path}.yaml"
-    if builtin.is_file():
-        return builtin
-    known = ", ".join(sorted(c.stem for c in CARDS.glob("*.yaml")))
-    raise InputError(f"no material card named {str(name_or_path)!r}; built-in cards: {known}; "
-                     "or give the path of a .yaml card")
+    if "/" not in text and "\\" not in text and len(text) <= 100:
+        builtin = CARDS / f"{text}.yaml"
+        if builtin.is_file():
+            return builtin
+    raise InputError(f"no material card named {_cut(text)!r}: {expected}")
+
+
+def _cut(text: str) -> str:
+    return text if len(text) <= 100 else text[:100] + "..."
 
 
 def load_material(name_or_path: str | Path = DEFAULT_CARD,

@@ -3,7 +3,9 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+import math
+import numbers
+from typing import Annotated, Any
 
 import pydantic
 
@@ -38,6 +40,68 @@ def _plausible(value: float, dimension: str, low: float | None, high: float | No
             else f"at most {show(high)}" if high is not None else f"at least {show(low)}")
     raise ValueError(f"{show(value)} is not a plausible value: expected {span} "
                      "(the physical range, docs/refuses.md; a unit slip?)")
+
+
+def Number(**constraints) -> type:
+    """A float field that takes a YAML number only: not a boolean (``yes`` is not 1), not a
+    string (``'0.5'`` quoted, ``5 mm`` with a unit); ``constraints`` as for :func:`Q`."""
+    return Annotated[float, pydantic.BeforeValidator(lambda v: _number(v, False)),
+                     pydantic.Field(strict=True, **constraints)]
+
+
+def Count(**constraints) -> type:
+    """An integer field that takes a YAML integer only (not ``yes``, ``'3'`` or ``3.5``)."""
+    return Annotated[int, pydantic.BeforeValidator(lambda v: _number(v, True)),
+                     pydantic.Field(strict=True, **constraints)]
+
+
+#: A boolean field that takes ``true``/``false`` only (not 1, not the text 'yes').
+Flag = Annotated[bool, pydantic.BeforeValidator(lambda v: _flag(v)), pydantic.Field(strict=True)]
+
+
+def _shown(v: Any) -> str:
+    text = repr(v)
+    return text if len(text) <= 60 else text[:60] + "..."
+
+
+def _number(v: Any, integer: bool) -> Any:
+    what = "a whole number" if integer else "a number"
+    if isinstance(v, bool):
+        raise ValueError(f"expected {what}, got the YAML boolean {v} (yes, no, on, off, true "
+                         "and false are booleans)")
+    if isinstance(v, str):
+        from foamsmc.config.yamlio import FLOAT, INT
+        t = v.strip()
+        if INT.fullmatch(t) or FLOAT.fullmatch(t):
+            hint = ": a number in quotes is text; write it without quotes"
+        elif t[:1].isdigit() or t[:1] in "+-.":
+            hint = ": a plain number, without a unit"
+        else:
+            hint = ""
+        raise ValueError(f"expected {what}, got the text {_shown(v)}{hint}")
+    if isinstance(v, numbers.Integral):
+        if integer:
+            return int(v)
+        try:
+            return float(v)
+        except OverflowError:
+            raise ValueError(f"expected a finite number, got an integer of about "
+                             f"{int(v.bit_length() * 0.30103) + 1} digits") from None
+    if isinstance(v, numbers.Real):
+        if integer:
+            if not math.isfinite(v) or v != int(v):
+                raise ValueError(f"expected {what}, got {_shown(v)}")
+            return int(v)
+        return float(v)
+    if v is None:
+        raise ValueError(f"expected {what}, got no value")
+    raise ValueError(f"expected {what}, got {_shown(v)}")
+
+
+def _flag(v: Any) -> Any:
+    if not isinstance(v, bool):
+        raise ValueError(f"expected true or false, got {_shown(v)}")
+    return v
 
 
 class Strict(pydantic.BaseModel):

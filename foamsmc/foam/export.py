@@ -30,7 +30,7 @@ import numpy as np
 from foamsmc.config.case import ORIENTATION_COLUMNS, ORIENTATION_COMPONENTS
 from foamsmc.errors import InputError
 from foamsmc.foam import dictionary
-from foamsmc.foam.fields import read_cells
+from foamsmc.foam.fields import read_cells, write_time
 
 FORMATS = {"vtu": ".vtu", "abaqus": ".inp"}
 
@@ -91,21 +91,22 @@ def export(case_dir: str | Path, fmt: str = "vtu", output: str | Path | None = N
             raise InputError("the run has written no time after t = 0 (run it first: "
                              "foamsmc run DIR; --time 0 exports the initial orientation)",
                              file=str(case_dir))
-    for w in state.warnings():
-        print(f"foamsmc: warning: {case_dir}: {w}", file=sys.stderr)
-    mesh = read_orientation(case_dir, time)
-    t = f"{mesh.field_data['time'][0]:g}"
-    if target is not None:
-        A, phi, smc = mapping.map_orientation(mesh, target, method, unit)
-        mesh = meshio_mesh(target.points, target.cells, A, phi, smc)
-        stem = f"orientation_{t}_on_{target.path.stem}"
-    else:
-        stem = f"orientation_{t}"
+    # the output named and checked before the fields are read, the fields checked (finite,
+    # one value per cell of the mesh: foamsmc.foam.fields) before anything is written
+    time = write_time(dictionary.built(case_dir), ("A", "alpha.smc"), time)
+    t = f"{float(time):g}"
+    stem = f"orientation_{t}" + (f"_on_{target.path.stem}" if target is not None else "")
     path = Path(output) if output else Path(case_dir) / "results" / f"{stem}{FORMATS[fmt]}"
     if path.suffix != FORMATS[fmt]:
         raise InputError(f"a {fmt} file ends in {FORMATS[fmt]}", file=str(path))
     names = [path.name] + ([path.stem + "_orientation.csv"] if fmt == "abaqus" else [])
     out = Outputs(path.parent, files=names, overwrite=overwrite)
+    for w in state.warnings():
+        print(f"foamsmc: warning: {case_dir}: {w}", file=sys.stderr)
+    mesh = read_orientation(case_dir, time)
+    if target is not None:
+        A, phi, smc = mapping.map_orientation(mesh, target, method, unit)
+        mesh = meshio_mesh(target.points, target.cells, A, phi, smc)
     with out.writing() as tmp:
         _write(mesh, fmt, tmp / path.name, t, mesh_unit if target is not None else "m")
     return [path.parent / n for n in names]

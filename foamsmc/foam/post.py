@@ -93,13 +93,16 @@ def air_left(case_dir: Path, case) -> tuple[float, float, float] | None:
 
     The squeeze scales every cell alike, so the first contact's block mesh weighs the cells."""
     from foamsmc.foam.build import Mesh
-    from foamsmc.foam.fields import read_internal_field, write_times
+    from foamsmc.foam.fields import mesh_cells, read_internal_field, write_times
     times = [t for t in write_times(case_dir, ("alpha.smc",)) if float(t) > 0]
     if not times:
         return None
     mesh = Mesh.from_case(case)
     volumes = mesh.volumes()
-    alpha = np.clip(read_internal_field(case_dir / times[-1] / "alpha.smc", len(volumes)), 0, 1)
+    # the field against the case's own mesh (refused if it does not fit it), then skipped if
+    # that mesh is not case.yaml's
+    cells = mesh_cells(case_dir)
+    alpha = np.clip(read_internal_field(case_dir / times[-1] / "alpha.smc", cells), 0, 1)
     if alpha.shape != volumes.shape:
         return None
     air = float(np.sum((1 - alpha) * volumes) / volumes.sum())
@@ -210,10 +213,16 @@ def post_case(case_dir: str | Path, oned=None) -> Path:
                      "build-case?): the summary and the 1D overlay describe case.yaml")
     for w in notes:
         print(f"foamsmc: warning: {d}: {w}", file=sys.stderr)
+    # the run's fields read (and checked against the mesh: foamsmc.foam.fields) before
+    # anything is written
+    from foamsmc.foam.fields import read_cells, write_times
+    cells = read_cells(d, ("A", "alpha.smc")) \
+        if [t for t in write_times(d) if float(t) > 0] else None   # the last write time's
+    text = summary(data, case, d)
     # written beside DIR/results, replacing its files only once all are written (exports stay)
     results = Outputs(d / "results", files=[], overwrite=True)
     with results.writing() as out:
-        _write_results(d, case, data, notes, out, oned)
+        _write_results(d, case, data, notes, out, oned, cells, text)
     out = d / "results"
     if vent_loss(data) >= MAX_VENT_LOSS:
         warnings.warn(f"{d}: {vent_loss(data) * 100:.3f} % of the SMC left through the vent "
@@ -221,7 +230,8 @@ def post_case(case_dir: str | Path, oned=None) -> Path:
     return out
 
 
-def _write_results(d: Path, case, data, notes: list[str], out: Path, oned) -> None:
+def _write_results(d: Path, case, data, notes: list[str], out: Path, oned, cells,
+                   text: str) -> None:
     from foamsmc import plots, timeseries
     fr = frame(data)
     timeseries.write_csv(out / "timeseries.csv", *timeseries.timeseries_rows(fr))
@@ -231,9 +241,8 @@ def _write_results(d: Path, case, data, notes: list[str], out: Path, oned) -> No
     runs = [(f"{case.name} (smcFoam)", shown)]
     plots.save(plots.results_figure(runs, case), out / "results.png")
     from foamsmc.foam import gap
-    from foamsmc.foam.fields import read_cells, write_times
-    if [t for t in write_times(d) if float(t) > 0]:   # the last write time's orientation
-        cells = read_cells(d, ("A", "alpha.smc"))
+    from foamsmc.foam.fields import write_times
+    if cells is not None:                          # the last write time's orientation
         plots.save(plots.orientation_field_figure(
             cells.centroids, cells.fields["A"], np.clip(cells.fields["alpha.smc"], 0, 1),
             f"{case.name} (smcFoam) at t = {cells.time:g} s"), out / "orientation.png")
@@ -244,8 +253,7 @@ def _write_results(d: Path, case, data, notes: list[str], out: Path, oned) -> No
         output.write(oned, out / "oned")
         plots.save(plots.results_figure(runs + [(f"{case.name} (1D)", output.frame(oned))], case),
                    out / "results_vs_oned.png")
-    text = summary(data, case, d)
-    if (d / "constant" / "bundleProperties").is_file():      # a run with bundles (issue 6)
+    if (d / "constant" / "bundleProperties").is_file():      # a run with bundles
         from foamsmc.foam import bundle_results
         text += "\n" + "\n".join(bundle_results.post(d, case, data, out))
     text += "".join(f"\n  WARNING: {w}" for w in notes)

@@ -59,7 +59,7 @@ def fourier_number_closing(t, h0, hdot, kappa, rho, cp):
 def dirichlet_average_temperature(fourier, T0, TM, nterms=200):
     """Thickness-averaged temperature between two plates at T_M with ideal contact, K.
 
-    Physics notes 3 (paper appendix, typo cos(q pi - 1) -> cos(q pi) - 1 fixed):
+    model.md §1.5 (paper appendix, typo cos(q pi - 1) -> cos(q pi) - 1 fixed):
 
         T(Fo) = T_M + (T_M - T_0) (4/pi^2) sum_{q>=1} (cos(q pi) - 1)/q^2 exp(-q^2 pi^2 Fo)
 
@@ -111,7 +111,7 @@ def robin_eigenvalues(biot, nterms):
 def robin_slab_series(z, t, H, kappa, k, rho, cp, T0, TM, nterms=200):
     """Exact temperature T(z, t) (K) of a slab heated through a gap conductance at z = 0.
 
-    Physics notes 6.5, paper section 2.1:
+    model.md §6.5, paper section 2.1:
 
         rho c_p dT/dt = kappa d2T/dz2,   z in [0, H]
         -kappa dT/dz = k (T_M - T)  at z = 0   (heat flows in from the mold)

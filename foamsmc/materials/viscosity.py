@@ -46,7 +46,7 @@ def deviator(D):
 def equivalent_shear_rate(D):
     """Equivalent shear rate gamma_dot = sqrt(2 D':D') of strain-rate tensors (..., 3, 3), 1/s.
 
-    Physics notes 1.1: the deviator is used so that pure compaction
+    model.md §1.1: the deviator is used so that pure compaction
     (D = d I) does not shear-thin the matrix.  Simple shear v_x = g y gives g.
     """
     Dd = deviator(D)
@@ -56,7 +56,7 @@ def equivalent_shear_rate(D):
 def eta2_ratio(volume_fraction, aspect_ratio, C=SHAQFEH_FREDRICKSON_C):
     """eta2/eta = 4 f r_p^2 / (3 [ln(1/f) + ln ln(1/f) + C]) (Shaqfeh & Fredrickson 1990).
 
-    Physics notes 1.4; with f = 0.23 and r_p = 127.9 this is about 2490.
+    model.md §1.4; with f = 0.23 and r_p = 127.9 this is about 2490.
     """
     f = np.asarray(volume_fraction, dtype=float)
     L = np.log(1.0 / f)
