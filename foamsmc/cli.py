@@ -205,6 +205,10 @@ def cmd_oned(a) -> None:
 def cmd_compare(a) -> None:
     from foamsmc.compare import compare
     case, inputs = None, list(a.runs)
+    if a.overrides and not a.case:
+        raise InputError(f"--set {a.overrides[0]!r} needs --case: it overrides a value of the "
+                         "case YAML given with --case (e.g. --case case.yaml --set "
+                         f"{SET_EXAMPLE['case']})", key="--set")
     if a.case:
         from foamsmc.config.case import load_case
         case = load_case(a.case, a.overrides)

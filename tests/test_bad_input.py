@@ -144,15 +144,15 @@ def test_temperatures_at_or_below_absolute_zero(value, expect):
 
 
 @pytest.mark.parametrize("item, expect", [
-    ("geometry.tool_length=1 km", "1e[+]06 mm is not a plausible value: expected at most 1e[+]04 mm"),
-    ("geometry.stack_height=45 cm", "at most 200 mm"),
+    ("geometry.tool_length=1 km", "1e[+]06 mm is not a plausible value: expected from 1 mm to 1e[+]04 mm"),
+    ("geometry.stack_height=45 cm", "expected from 0.1 mm to 200 mm"),
     ("process.mold_temperature=1450 degC", "expected from -100 degC to 400 degC"),
     ("process.initial_temperature=-200 degC", "expected from -100 degC to 400 degC"),
     ("press.max_force=4400 MN", "at most 1e[+]06 kN"),
     ("press.profile=[[10 mm, -1 m/s], [0 mm, -2 m/s]]", "press.profile.1.1.*at least -1000 mm/s"),
     ("output.end_after_switch=8 h", "at most 3600 s"),
     ("material.density=1.9 kg/m^3", "from 100 kg/m"),
-    ("material.fibers.length=25 m", "at most 1000 mm"),
+    ("material.fibers.length=25 m", "expected from 0.1 mm to 1000 mm"),
 ])
 def test_implausible_magnitudes_are_refused_with_the_range(item, expect):
     with pytest.raises(InputError, match=expect) as exc:

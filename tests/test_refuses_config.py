@@ -213,7 +213,7 @@ def test_a_key_repeated_through_a_merge_key_is_refused(tmp_path, text, line, fir
 def test_keys_equal_once_read_are_one_key(tmp_path):
     f = _case(tmp_path, text="name: a\nsensors: {1: x, 0x1: y}\n")
     _refused(yamlio.Document.read, f, start=f"{f}:2", match="given twice")
-    f = _case(tmp_path, text="a: {yes: 1, true: 2}\n")
+    f = _case(tmp_path, text="a: {True: 1, true: 2}\n")
     _refused(yamlio.Document.read, f, match="given twice")
 
 
@@ -313,15 +313,18 @@ def test_every_number_of_the_case_and_card_has_bounds():
 
 # ------------------------------------------------------------------ 6. strict numbers
 @pytest.mark.parametrize("item, expect", [
-    ("numerics.foam.processors=yes", "YAML boolean"),
-    ("numerics.foam.cells_x=no", "YAML boolean"),
+    ("numerics.foam.processors=yes", "got the text 'yes'"),
+    ("numerics.foam.cells_x=no", "got the text 'no'"),
+    ("numerics.foam.cells_x=true", "YAML boolean"),
     ("numerics.foam.cells_x='40'", "a number in quotes is text"),
     ("numerics.oned.cells=40.5", "a whole number"),
     ("press.P_p='0.5'", "a number in quotes is text"),
-    ("press.P_p=on", "YAML boolean"),
+    ("press.P_p=on", "got the text 'on'"),
+    ("press.P_p=false", "YAML boolean"),
     ("press.P_p=0.5 mm", "without a unit"),
     ("press.pi.K_p=[1]", "expected a number"),
-    ("material.fibers.shape_factor=yes", "YAML boolean"),
+    ("material.fibers.shape_factor=yes", "got the text 'yes'"),
+    ("material.fibers.shape_factor=TRUE", "YAML boolean"),
     ("material.fibers.volume_fraction='0.2'", "a number in quotes is text"),
     ("material.compaction.tables.interpolation.hencky_strain=[0, '-0.1']", "quotes"),
     ("numerics.foam.compaction=1", "expected true or false"),
@@ -431,3 +434,136 @@ def test_messages_stay_short_whatever_the_value(tmp_path):
     assert len(msg) < 1000
     msg = _refused(load_case, TINY, ["numerics.foam.cells_x=" + "9" * 4000])
     assert len(msg) < 1000
+
+
+# ------------------------------------------------------------------ 9. sizes, switches, cards
+@pytest.mark.parametrize("item, expect", [
+    ("geometry.stack_height=1e-300 mm", "expected from 0.1 mm to 200 mm"),
+    ("geometry.stack_height=1 nm", "expected from 0.1 mm to 200 mm"),
+    ("geometry.stack_height=0.05 mm", "expected from 0.1 mm to 200 mm"),
+    ("geometry.tool_width=1e-320 m", "expected from 1 mm to 1e+04 mm"),
+    ("geometry.tool_length=0.5 mm", "expected from 1 mm to 1e+04 mm"),
+    ("geometry.stack_length=1 um", "expected from 1 mm to 1e+04 mm"),
+    ("numerics.foam.strip_width=1e-9 m", "expected from 1 mm to 1e+04 mm"),
+    ("material.fibers.length=1 nm", "expected from 0.1 mm to 1000 mm"),
+    ("material.fibers.bundle_thickness=1e-12 m", "expected from 0.001 mm to 10 mm"),
+])
+def test_lengths_have_a_physical_lower_bound(tmp_path, capsys, item, expect):
+    """A stack of 1e-300 mm or 1 nm broke the 1D model (infs in solve_banded, a division by
+    zero); a 1e-320 m tool was accepted: every size has a lower bound, in the range's form."""
+    key = item.split("=")[0]
+    _refused(load_case, TINY, [item], start=f"{TINY}: key '{key}'", match=expect)
+    out = tmp_path / "out"
+    for cmd in (["oned", str(TINY), "-q"], ["build-case", str(TINY)]):
+        err = _cli(capsys, cmd + ["--set", item, "-o", str(out)])
+        assert f"key '{key}'" in err and expect in err and not out.exists()
+    assert load_case(TINY, ["geometry.stack_height=0.1 mm"]).geometry.stack_height == 1e-4
+
+
+@pytest.mark.parametrize("error", [ZeroDivisionError("float division by zero"),
+                                   ValueError("array must not contain infs or NaNs"),
+                                   __import__("numpy").linalg.LinAlgError("singular matrix")])
+def test_a_numerical_breakdown_of_the_1d_model_names_the_case_and_time(tmp_path, capsys,
+                                                                       monkeypatch, error):
+    from foamsmc.oned import model
+
+    calls = {"n": 0}
+    real = model.Model.residual
+
+    def residual(self, *args, **kw):
+        calls["n"] += 1
+        if calls["n"] > 30:
+            raise error
+        return real(self, *args, **kw)
+    monkeypatch.setattr(model.Model, "residual", residual)
+    out = tmp_path / "out"
+    try:
+        code = main(["oned", str(TINY), "-q", "-o", str(out)])
+    except SystemExit as exc:
+        code = exc.code
+    err = capsys.readouterr().err + (code if isinstance(code, str) else "")
+    assert code not in (0, None), err
+    assert "Traceback" not in err
+    assert str(TINY) in err and "tiny_strip" in err and "after t = " in err, err
+    assert type(error).__name__ in err, err
+    assert not out.exists()
+
+
+def test_a_non_finite_1d_state_is_a_breakdown(monkeypatch):
+    import numpy as np
+
+    from foamsmc.oned import model, solver
+
+    real = model.Model.step
+
+    def step(self, *args, **kw):
+        got = real(self, *args, **kw)
+        if got is not None:
+            got[0].rho[0] = np.nan
+        return got
+    monkeypatch.setattr(model.Model, "step", step)
+    with pytest.raises(solver.NumericalBreakdown, match=r"after t = 0 s .*non-finite"):
+        solver.run(load_case(TINY), progress=False)
+
+
+@pytest.mark.parametrize("word", ["on", "off", "yes", "no", "On", "OFF", "Yes", "y", "n"])
+def test_a_switch_is_true_or_false_only(tmp_path, capsys, word):
+    """docs/refuses.md: anything but true/false for a switch is refused; YAML 1.1 read
+    ``inertia: on`` as true."""
+    text = TINY.read_text().replace("numerics:\n", f"numerics:\n  oned:\n    inertia: {word}\n")
+    f = _case(tmp_path, text=text)
+    line = text.splitlines().index(f"    inertia: {word}") + 1
+    _refused(load_case, f, start=f, match=f"key 'numerics.oned.inertia' (line {line}): "
+                                          f"expected true or false, got '{word}'")
+    _refused(load_case, TINY, [f"bundles.contact={word}"],
+             match=f"key 'bundles.contact' (from --set bundles.contact={word}): expected true")
+    out = tmp_path / "out"
+    err = _cli(capsys, ["oned", str(f), "-q", "-o", str(out)])
+    assert "numerics.oned.inertia" in err and not out.exists()
+    msg = _refused(load_case, TINY, [f"numerics.foam.processors={word}"],
+                   match="key 'numerics.foam.processors'")
+    assert "expected a whole number" in msg
+    assert yamlio.load(f"a: {word}", "x")[0] == {"a": word}
+
+
+@pytest.mark.parametrize("word, value", [("true", True), ("True", True), ("TRUE", True),
+                                         ("false", False), ("False", False),
+                                         ("FALSE", False)])
+def test_true_and_false_are_the_booleans(word, value):
+    assert yamlio.load(f"a: {word}", "x")[0] == {"a": value}
+    assert load_case(TINY, [f"numerics.oned.inertia={word}"]).numerics.oned.inertia is value
+
+
+def test_every_shipped_case_and_card_still_loads():
+    cases = sorted((ROOT / "cases").glob("*.yaml")) + sorted((ROOT / "tests" / "cases").glob("*.yaml"))
+    cards = sorted((ROOT / "foamsmc" / "cards").glob("*.yaml"))
+    assert cases and cards
+    for f in cases:
+        load_case(f)
+    for f in cards:
+        load_material(f)
+
+
+@pytest.mark.parametrize("content", [PASSWD, "just text\n", "- a\n- b\n", "a: [\n",
+                                     b"\xff\xfe\x00garbage"])
+def test_a_material_that_is_not_a_card_names_the_case_key_and_line(tmp_path, capsys, content):
+    card = tmp_path / "passwd"
+    card.write_bytes(content if isinstance(content, bytes) else content.encode())
+    f = _case(tmp_path, text=TINY.read_text().replace("material: UPPH-GF-SMC",
+                                                      f"material: {card}"))
+    line = TINY.read_text().splitlines().index("material: UPPH-GF-SMC") + 1
+    msg = _refused(load_case, f, start=f"{f}:{line}: key 'material': {card} ",
+                   match="material card")
+    assert "root:x" not in msg and "daemon" not in msg and "garbage" not in msg
+    msg = _refused(load_case, TINY, [f"material={card}"], start=f"{TINY}: key 'material': ",
+                   match=f"(from --set material={card})")
+    out = tmp_path / "out"
+    for cmd in ("build-case", "oned"):
+        err = _cli(capsys, [cmd, str(f), "-o", str(out)])
+        assert err.startswith(f"foamsmc: error: {f}:{line}: key 'material'"), err
+        assert not out.exists()
+    if content == PASSWD and Path("/etc/passwd").is_file():
+        f2 = _case(tmp_path, text=TINY.read_text().replace("material: UPPH-GF-SMC",
+                                                           "material: /etc/passwd"), name="e.yaml")
+        _refused(load_case, f2, start=f"{f2}:{line}: key 'material': /etc/passwd is not a "
+                                     "material card (")

@@ -364,3 +364,63 @@ def test_messages_name_the_option_typed(tmp_path, capsys, argv, option):
                    capsys, tmp_path, f"key '{option}'")
     for internal in ("'TM'", "'H'", "'dp_min'", "'p_covered'", "'v0'"):
         assert internal not in err
+
+
+# ---------------------------------------------------------------- 6. study and compare folders
+STUDY_VARY = ["--vary", "geometry.tool_length=200 mm,210 mm"]
+
+
+def test_study_refuses_a_folder_it_did_not_write(world, capsys):
+    """A study folder that exists, is not empty and has no .foamsmc-results marker is the
+    user's: refused, not written into (its study.csv was replaced)."""
+    out = world / "out"
+    out.mkdir()
+    (out / "study.csv").write_text("my own table\n")
+    _refused(["study", world / "c.yaml", "-o", out, "-q", *STUDY_VARY], capsys, world,
+             str(out), "-o/--output", ".foamsmc-results", "study.csv")
+    assert (out / "study.csv").read_text() == "my own table\n"
+
+
+def test_study_refuses_a_run_folder_that_is_not_a_finished_run(world, capsys):
+    """A run's folder holding a user's file is named and refused, not replaced (it was
+    deleted); so is a marked study whose run folder is not foamsmc's."""
+    run = world / "out" / "runs" / "tool_length-200mm"
+    run.mkdir(parents=True)
+    (run / "mythesis.tex").write_text("chapter 1\n")
+    _refused(["study", world / "c.yaml", "-o", world / "out", "-q", *STUDY_VARY], capsys, world,
+             str(run), "mythesis.tex", "not a finished run")
+    (world / "out" / ".foamsmc-results").write_text("a study\n")
+    _refused(["study", world / "c.yaml", "-o", world / "out", "-q", *STUDY_VARY], capsys, world,
+             str(run), "mythesis.tex")
+    assert (run / "mythesis.tex").read_text() == "chapter 1\n"
+
+
+def test_study_refuses_a_run_of_other_settings_than_the_case_gives(world, capsys):
+    """A finished run whose stored case.yaml differs from the case (edited since) is not kept
+    silently: refused, naming the run and the key."""
+    from foamsmc.config.case import load_case, write_case
+    out = world / "out"
+    out.mkdir()
+    (out / ".foamsmc-results").write_text("a study\n")
+    for length, temp in (("200", "140 degC"), ("210", None)):
+        run = out / "runs" / f"tool_length-{length}mm"
+        run.mkdir(parents=True)
+        (run / ".foamsmc-results").write_text("results\n")
+        (run / "timeseries.csv").write_text("t_s,F_kN\n0,1\n1,2\n")
+        sets = [f"geometry.tool_length={length} mm"]
+        write_case(load_case(world / "c.yaml", sets + ([f"process.mold_temperature={temp}"]
+                                                       if temp else [])), run / "case.yaml")
+    err = _refused(["study", world / "c.yaml", "-o", out, "-q", *STUDY_VARY], capsys, world,
+                   "tool_length-200mm", "process.mold_temperature", "other settings")
+    assert "tool_length-210mm" not in err
+
+
+def test_a_key_given_to_vary_twice_is_named(world, capsys):
+    _refused(["study", world / "c.yaml", "-o", world / "out", "-q", *STUDY_VARY,
+              "--vary", "geometry.tool_length=220 mm,230 mm"], capsys, world,
+             "--vary", "'geometry.tool_length' is given to --vary twice")
+
+
+def test_compare_refuses_set_without_case(world, capsys):
+    _refused(["compare", world / "run", "-o", world / "out", "-q",
+              "--set", "press.max_force=.inf"], capsys, world, "--set", "needs --case")

@@ -225,6 +225,87 @@ def test_field_files_are_checked_by_the_field_class(tmp_path):
     assert mesh_cells(tmp_path) == 7
 
 
+WRONG_FIELDS = {
+    "A as vectors": ("A", field("volVectorField", "A", "uniform (1 0 0)"),
+                     "declares class volVectorField; expected class volSymmTensorField"),
+    "A as scalars": ("A", field("volScalarField", "A", scalars(np.full(CELLS, 0.5))),
+                     "declares class volScalarField; expected class volSymmTensorField"),
+    "alpha.smc as vectors": ("alpha.smc", field("volVectorField", "alpha.smc",
+                                                "uniform (1 0 0)"),
+                             "declares class volVectorField; expected class volScalarField"),
+    "A not an orientation": ("A", field("volSymmTensorField", "A", tensors(
+        [(0.6, 0, 0, 0.4, 0, 0)] * 5 + [(5, 0, 0, -3, 0, 0)]
+        + [(0.6, 0, 0, 0.4, 0, 0)] * (CELLS - 6))),
+        "the value of cell 5 is not an orientation tensor"),
+    "A uniform, trace 2": ("A", field("volSymmTensorField", "A", "uniform (1 0 0 1 0 0)"),
+                           "the uniform value is not an orientation tensor (trace 2"),
+}
+
+
+@needs_openfoam
+@pytest.mark.parametrize("bad", list(WRONG_FIELDS))
+def test_fields_of_another_class_or_not_orientations_are_refused(run, capfd, bad):
+    """Each field smcFoam writes has its class (A a volSymmTensorField, alpha.smc a
+    volScalarField): a file declaring another is refused, naming the class found and the one
+    expected, and A's values must be orientation tensors (trace 1, eigenvalues in [0, 1])."""
+    name, text, expect = WRONG_FIELDS[bad]
+    (run / "0.05" / name).write_text(text)
+    before = tree(run)
+    refused(["post", str(run), "--no-oned"], capfd, f"{run / '0.05' / name}: ", expect)
+    refused(["export", str(run), "-q", "-o", str(run.parent / "x.vtu")], capfd,
+            f"{run / '0.05' / name}: ", expect)
+    assert tree(run) == before
+    assert not (run.parent / "x.vtu").exists()
+
+
+def test_orientations_within_the_solvers_round_off_are_taken(tmp_path):
+    from foamsmc.foam.fields import read_internal_field
+    f = tmp_path / "A"
+    f.write_text(field("volSymmTensorField", "A", tensors(
+        [(0.6002, 0, 0, 0.4, 0, 0), (1.0005, 0, 0, 0, 0, -0.0004), (1 / 3, 0, 0, 1 / 3, 0,
+                                                                    1 / 3)])))
+    assert read_internal_field(f, 3).shape == (3, 6)
+
+
+@needs_openfoam
+def test_the_fields_are_checked_before_vtk_without_the_owners_note(run, capfd):
+    """Without OpenFOAM's nCells note in constant/polyMesh/owner the cell count comes from
+    the largest owner / neighbour label: the fields are still checked before VTK reads them."""
+    from foamsmc.foam.fields import mesh_cells
+    owner = run / "constant" / "polyMesh" / "owner"
+    owner.write_text("".join(ln for ln in owner.read_text().splitlines(keepends=True)
+                             if "nCells" not in ln))
+    assert mesh_cells(run) == CELLS
+    name, text, expect = BAD_FIELDS["three values"]
+    (run / "0.05" / name).write_text(text)
+    refused(["export", str(run), "-q", "-o", str(run.parent / "x.vtu")], capfd,
+            f"{run / '0.05' / name}: ", expect)
+    assert not (run.parent / "x.vtu").exists()
+
+
+@needs_openfoam
+def test_export_names_a_time_that_is_no_folder_and_a_missing_mesh(run, capfd):
+    shutil.rmtree(run / "0.05")
+    (run / "0.05").write_text("")
+    argv = ["export", str(run), "-q", "-o", str(run.parent / "x.vtu")]
+    err = refused(argv + ["--time", "0.05"], capfd, f"{run / '0.05'}: ", "--time 0.05",
+                  "0.05 is not a write time folder")
+    assert "run the case first" not in err
+    shutil.rmtree(run / "constant" / "polyMesh")
+    err = refused(argv + ["--time", "0"], capfd, f"{run}: ", "constant/polyMesh is missing")
+    assert "run the case first" not in err
+    assert not (run.parent / "x.vtu").exists()
+
+
+@needs_openfoam
+def test_a_part_mesh_with_an_undefined_node_is_refused_naming_element_and_node(run, capfd):
+    m = run.parent / "m.inp"
+    m.write_text("*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n*ELEMENT, TYPE=C3D8\n1, 1, 2, 3, 4, 5, 6, 7, 8\n")
+    refused(["export", str(run), "-q", "--map", str(m), "-o", str(run.parent / "y.vtu")],
+            capfd, f"{m}: ", "line 5: element 1 refers to node 3, which is not defined")
+    assert not (run.parent / "y.vtu").exists()
+
+
 # ---------------------------------------------------------------- press.dat (post)
 def press(tmp_path: Path, lines: list[str]) -> Path:
     f = tmp_path / "press.dat"

@@ -25,6 +25,11 @@ from foamsmc.errors import InputError
 #: Plausible ranges (SI) of the trial's quantities (docs/refuses.md): a tool or part up to 10 m,
 #: temperatures of a molding process from -100 to 400 degC, process times up to an hour.
 TOOL = 10.0
+#: Smallest plausible sizes (SI, docs/refuses.md): a tool, stack or strip of at least 1 mm, a
+#: stack at least 0.1 mm high (SMC charges are 2-20 mm; a thinner one is a unit slip, and a
+#: gap of nanometres breaks the 1D model's arithmetic down).
+MIN_SIZE = 1e-3
+MIN_HEIGHT = 1e-4
 TEMPERATURE = (173.15, 673.15)
 HOUR = 3600.0
 #: Bounds of the numerics (docs/refuses.md): the largest meshes a workstation solves, time
@@ -41,10 +46,10 @@ class Sensor(Strict):
 
 
 class Geometry(Strict):
-    tool_length: Q("length", gt=0, plausible=(None, TOOL))
-    tool_width: Q("length", gt=0, plausible=(None, TOOL))
-    stack_length: Q("length", gt=0, plausible=(None, TOOL))
-    stack_height: Q("length", gt=0, plausible=(None, 0.2))
+    tool_length: Q("length", gt=0, plausible=(MIN_SIZE, TOOL))
+    tool_width: Q("length", gt=0, plausible=(MIN_SIZE, TOOL))
+    stack_length: Q("length", gt=0, plausible=(MIN_SIZE, TOOL))
+    stack_height: Q("length", gt=0, plausible=(MIN_HEIGHT, 0.2))
     sensors: dict[str, Sensor] = pydantic.Field(default={}, max_length=1000)
 
     @pydantic.field_validator("sensors", mode="before")
@@ -218,7 +223,7 @@ class Foam(Strict):
     """
 
     dimension: Literal["2d", "3d"] = "2d"
-    strip_width: Q("length", gt=0, plausible=(None, TOOL)) = 0.05
+    strip_width: Q("length", gt=0, plausible=(MIN_SIZE, TOOL)) = 0.05
     cells_x: Count(ge=2, le=20_000) = 160
     cells_z: Count(ge=2, le=1000) = 8
     cells_y: Count(ge=1, le=1000) = 10                     # 3d only; 2d has one cell
@@ -421,7 +426,14 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
                                  f"no such card file {card}")
         except InputError as exc:
             raise InputError(exc.reason + note, **origin) from None
-        card_doc = Document.read(card)
+        try:
+            card_doc = Document.read(card)
+        except InputError as exc:      # not a card at all (/etc/passwd, an image): the case's key
+            detail = f"line {exc.line}: {exc.reason}" if exc.line else exc.reason
+            what = "cannot be read as a material card" if exc.line else "is not a material card"
+            raise InputError(f"{_short(str(card))} {what} ({detail}); expected a built-in card "
+                             "name or the path of a YAML card (docs/case.md)" + note,
+                             **origin) from None
         doc.data["material"] = card_doc.data
         doc.spliced[("material",)] = card_doc
         card_dir = card.parent
@@ -435,6 +447,10 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
     case.material._card_dir = card_dir
     case._file = str(path)
     return case
+
+
+def _short(text: str, n: int = 200) -> str:
+    return text if len(text) <= n else text[:n] + "..."
 
 
 def case_document(case: Case) -> dict:

@@ -156,11 +156,11 @@ class Fibers(Strict):
     """Glass-fiber bundles and their orientation model (model.md §1.4)."""
 
     volume_fraction: Number(gt=0, lt=1)
-    length: Q("length", gt=0, plausible=(None, 1.0))
-    bundle_area: Q("area", gt=0, plausible=(None, 1e-4))
+    length: Q("length", gt=0, plausible=(1e-4, 1.0))
+    bundle_area: Q("area", gt=0, plausible=(1e-10, 1e-4))
     # a flat bundle's (tape's) thickness: the contact distance of the laid stack (docs/bundles.md);
     # none: the population is left as drawn
-    bundle_thickness: Optional[Q("length", gt=0, plausible=(None, 0.01))] = None
+    bundle_thickness: Optional[Q("length", gt=0, plausible=(1e-6, 0.01))] = None
     aspect_ratio: Number(gt=1, le=1e5) | None = None
     youngs_modulus: Q("pressure", gt=0, plausible=(1e8, 1e12))
     shape_factor: Number(ge=-1, le=1) = 1.0

@@ -67,13 +67,15 @@ def _shown(v: Any) -> str:
 def _number(v: Any, integer: bool) -> Any:
     what = "a whole number" if integer else "a number"
     if isinstance(v, bool):
-        raise ValueError(f"expected {what}, got the YAML boolean {v} (yes, no, on, off, true "
-                         "and false are booleans)")
+        raise ValueError(f"expected {what}, got the YAML boolean {str(v).lower()} (true and "
+                         "false are booleans)")
     if isinstance(v, str):
         from foamsmc.config.yamlio import FLOAT, INT
         t = v.strip()
         if INT.fullmatch(t) or FLOAT.fullmatch(t):
             hint = ": a number in quotes is text; write it without quotes"
+        elif t.lower() in _WORDS:
+            hint = " (yes, no, on and off are text, not numbers or booleans)"
         elif t[:1].isdigit() or t[:1] in "+-.":
             hint = ": a plain number, without a unit"
         else:
@@ -98,9 +100,15 @@ def _number(v: Any, integer: bool) -> Any:
     raise ValueError(f"expected {what}, got {_shown(v)}")
 
 
+#: YAML 1.1's words for booleans, text for foamsmc's YAML 1.2 reader (foamsmc.config.yamlio).
+_WORDS = ("yes", "no", "on", "off", "y", "n")
+
+
 def _flag(v: Any) -> Any:
     if not isinstance(v, bool):
-        raise ValueError(f"expected true or false, got {_shown(v)}")
+        hint = (" (a switch is true or false; yes, no, on and off are not accepted)"
+                if isinstance(v, str) and v.strip().lower() in _WORDS else "")
+        raise ValueError(f"expected true or false, got {_shown(v)}{hint}")
     return v
 
 

@@ -60,8 +60,15 @@ class Loader(yaml.SafeLoader):
 
 Loader.yaml_implicit_resolvers = {
     first: [(tag, rx) for tag, rx in resolvers
-            if tag not in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")]
+            if tag not in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
+                           "tag:yaml.org,2002:bool")]
     for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+#: Booleans as YAML 1.2's core schema writes them: true and false only (docs/refuses.md: a
+#: switch is true or false); yes, no, on, off, y and n are text (YAML 1.1 read them as
+#: booleans, so ``processors: yes`` was 1 and ``inertia: on`` was true).
+BOOL = re.compile(r"true|True|TRUE|false|False|FALSE")
+Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(f"^(?:{BOOL.pattern})$"),
+                             list("tTfF"))
 Loader.add_implicit_resolver("tag:yaml.org,2002:int", re.compile(f"^(?:{INT.pattern})$"),
                              list("-+0123456789"))
 Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(f"^(?:{FLOAT.pattern})$"),
@@ -199,7 +206,7 @@ def _lines(node: yaml.Node, path: tuple = (), out: dict | None = None) -> dict[t
 def _refuse_duplicates(node: yaml.Node, file: str, loader: yaml.SafeLoader,
                        merges: dict | None = None) -> None:
     """A key given twice in one mapping is an error (PyYAML keeps the last one silently),
-    also when a merge key ``<<`` brings it in, or when it is written differently (``yes`` and
+    also when a merge key ``<<`` brings it in, or when it is written differently (``True`` and
     ``true``, ``1`` and ``0x1`` are the same key)."""
     merges = merges or {}
     seen_nodes, todo = set(), [node]

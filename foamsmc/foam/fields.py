@@ -37,6 +37,45 @@ _COMPONENTS = {"Scalar": (), "Vector": (3,), "SymmTensor": (6,), "SphericalTenso
                "Tensor": (9,)}
 
 
+#: The class smcFoam writes each of its fields in: a file of another class is refused.
+EXPECTED_CLASS = {"A": "volSymmTensorField", "alpha.smc": "volScalarField",
+                  "alpha.air": "volScalarField", "T": "volScalarField", "p": "volScalarField",
+                  "p_rgh": "volScalarField", "mu": "volScalarField", "rho": "volScalarField",
+                  "U": "volVectorField"}
+
+#: How far an orientation tensor may be off trace 1 and eigenvalues in [0, 1] (the solver
+#: projects A back after each step; round-off and the written digits stay far below this).
+ORIENTATION_TOLERANCE = 1e-3
+
+
+def check_orientation(A: np.ndarray, path: str | Path, uniform: bool = False) -> None:
+    """InputError naming ``path`` and the first cell if a value of A (n, 6) symmTensors, or
+    (n, 3, 3)) is not an orientation tensor: trace 1, eigenvalues in [0, 1]."""
+    A = np.asarray(A, dtype=float)
+    if A.ndim == 1:
+        A = A[None]
+    if A.shape[-1] == 6:
+        t = np.empty(A.shape[:-1] + (3, 3))
+        for c, (i, j) in enumerate(_SYMM):
+            t[..., i, j] = t[..., j, i] = A[..., c]
+        A = t
+    if not len(A):
+        return
+    tol = ORIENTATION_TOLERANCE
+    trace = np.trace(A, axis1=-2, axis2=-1)
+    eig = np.linalg.eigvalsh(A)
+    bad = np.flatnonzero((np.abs(trace - 1) > tol) | (eig.min(axis=1) < -tol)
+                         | (eig.max(axis=1) > 1 + tol))
+    if bad.size:
+        c = int(bad[0])
+        which = "the uniform value" if uniform else f"the value of cell {c}"
+        raise InputError(f"internalField: {which} is not an orientation tensor "
+                         f"(trace {trace[c]:.6g}, eigenvalues {', '.join(f'{e:.4g}' for e in eig[c])}; "
+                         f"expected trace 1 and eigenvalues in [0, 1] within {tol:g}"
+                         + (f"; {bad.size} cells in all" if bad.size > 1 else "") + ")",
+                         file=str(path))
+
+
 def _per_cell(field_class: str | None) -> tuple[int, ...] | None:
     """The shape of one cell's value for a field class, None for a class not known here."""
     m = re.search(r"(Scalar|Vector|SymmTensor|SphericalTensor|Tensor)Field$", field_class or "")
@@ -123,6 +162,12 @@ def read_internal_field(path: str | Path, cells: int | None = None) -> np.ndarra
     except OSError as exc:
         raise InputError(f"cannot read the file ({exc.strerror})", file=str(path)) from None
     head = _header(raw_bytes)
+    expected = EXPECTED_CLASS.get(path.name)
+    if expected is not None and head.get("class") != expected:
+        found = f"declares class {head['class']}" if "class" in head else \
+            "declares no class in its FoamFile header"
+        raise InputError(f"the file {found}; expected class {expected} (smcFoam's "
+                         f"{path.name})", file=str(path))
     keyword = _KEYWORD.search(raw_bytes)
     uniform = None if keyword is None else keyword[1] == b"uniform"
     field_class = head.get("class")
@@ -161,20 +206,21 @@ def read_internal_field(path: str | Path, cells: int | None = None) -> np.ndarra
         bad = int(np.flatnonzero(~np.isfinite(v.reshape(len(v), -1)).all(axis=1))[0])
         raise InputError(f"internalField: the value of cell {bad} is not a finite number "
                          "(the run diverged, or the file is corrupted)", file=str(path))
-    if uniform and cells is not None:
-        return np.tile(v, (cells,) + (1,) * v.ndim)
     if not uniform and cells is not None and len(v) != cells:
         raise InputError(f"internalField: {len(v)} values for the mesh's {cells} cells",
                          file=str(path))
+    if path.name == "A" and field_class == "volSymmTensorField":
+        check_orientation(v, path, uniform)
+    if uniform and cells is not None:
+        return np.tile(v, (cells,) + (1,) * v.ndim)
     return v
 
 
 def mesh_cells(case_dir: str | Path) -> int | None:
     """The cell count of the case's mesh: from constant/polyMesh/owner's header (OpenFOAM
     writes ``note "nPoints:.. nCells:.."``), else from the largest cell label of the owners
-    and neighbours; None without a mesh (or one that cannot be read)."""
-    from foamlib import FoamFile
-
+    and neighbours + 1 (read as text, or by foamlib for a binary file); None without a mesh
+    (or one that cannot be read)."""
     mesh = Path(case_dir) / "constant" / "polyMesh"
     if not (mesh / "owner").is_file():
         return None
@@ -183,11 +229,28 @@ def mesh_cells(case_dir: str | Path) -> int | None:
     if m:
         return int(m[1])
     try:
-        labels = [np.asarray(FoamFile(mesh / n)[None]) for n in ("owner", "neighbour")
-                  if (mesh / n).is_file()]
+        labels = [_labels(mesh / n) for n in ("owner", "neighbour") if (mesh / n).is_file()]
         return int(max(a.max() for a in labels if a.size)) + 1
     except Exception:                 # foamlib's parser raises its own types on bad files
         return None
+
+
+_LABELS = re.compile(rb"(?s)\}.*?(?:^|\s)(\d+)\s*\((.*?)\)")
+
+
+def _labels(path: Path) -> np.ndarray:
+    """The labels of a polyMesh labelList file (owner, neighbour)."""
+    raw = path.read_bytes()
+    head = _header(raw)
+    if head.get("format", "ascii") == "ascii":
+        h = _HEADER.search(raw)
+        m = _LABELS.search(raw, h.end() - 1 if h else 0)
+        if m:
+            v = np.array(m[2].split(), dtype=np.int64)
+            if len(v) == int(m[1]):
+                return v
+    from foamlib import FoamFile
+    return np.asarray(FoamFile(path)[None])
 
 
 def time_folders(folder: Path) -> list[Path]:
@@ -217,6 +280,26 @@ def write_times(case_dir: str | Path, names=("A", "alpha.smc")) -> list[str]:
 def write_time(case_dir: str | Path, names, time: str | None = None) -> str:
     """The write time folder ``time`` of ``case_dir`` if it holds the fields ``names``
     (default: the latest that does); InputError naming the case otherwise."""
+    case_dir = Path(case_dir)
+    mesh = case_dir / "constant" / "polyMesh"
+    if not mesh.is_dir():
+        raise InputError("constant/polyMesh is missing: the case has no mesh (foamsmc run "
+                         "meshes it; or run blockMesh in it)", file=str(case_dir))
+    if not (mesh / "owner").is_file():
+        raise InputError("constant/polyMesh/owner is missing: the mesh is incomplete (mesh "
+                         "the case again: blockMesh)", file=str(case_dir))
+    if time is not None:
+        folder = case_dir / time
+        if folder.exists() and not folder.is_dir():
+            raise InputError(f"--time {time}: {time} is not a write time folder (it is a "
+                             "file); expected a folder holding the fields "
+                             f"{', '.join(names)}", file=str(folder))
+        if folder.is_dir():
+            missing = [n for n in names if not (folder / n).is_file()]
+            if missing:
+                raise InputError(f"--time {time}: the write time folder has no "
+                                 f"{', '.join(missing)} (expected the fields "
+                                 f"{', '.join(names)})", file=str(folder))
     times = write_times(case_dir, names)
     if not times:
         raise InputError(f"no mesh or no write time with the fields {', '.join(names)}: run "
@@ -241,7 +324,11 @@ def read_cells(case_dir: str | Path, names, time: str | None = None) -> Cells:
     # the values first, against the mesh's cell count: VTK reads the fields' headers too and
     # prints its own errors for a file it cannot use
     n = mesh_cells(d)
-    values = {name: read_internal_field(d / time / name, n) for name in names} if n else {}
+    if not n:
+        raise InputError("cannot read the cell count (no nCells note in its header, and no "
+                         "cell labels read): expected OpenFOAM's labelList of the faces' "
+                         "owner cells", file=str(d / "constant" / "polyMesh" / "owner"))
+    values = {name: read_internal_field(d / time / name, n) for name in names}
     foam = d / "case.foam"                 # VTK's handle on the case (build-case writes it)
     made = not foam.exists()
     if made:

@@ -61,6 +61,12 @@ class Result:
         return abs(self.mass_final / self.mass_initial - 1.0)
 
 
+class NumericalBreakdown(RuntimeError):
+    """The 1D model's arithmetic broke down (a non-finite state, a division by zero, a singular
+    system): a RuntimeError naming the case and the time (``foamsmc oned`` reports it, nothing
+    written)."""
+
+
 class OneDSolver:
     """Runs the 1D model of a validated case."""
 
@@ -84,9 +90,18 @@ class OneDSolver:
         # rise until it happens, then t_switch + end_after_switch
         self.bar = (SimulatedTime("1D model", out.end_after_switch) if self.progress else None)
         try:
-            s = self._velocity_phase(s)
-            if self.t_switch is not None:
-                s = self._force_phase(s)
+            with np.errstate(all="ignore"):      # a non-finite state is checked, not warned of
+                s = self._velocity_phase(s)
+                if self.t_switch is not None:
+                    s = self._force_phase(s)
+        except (ZeroDivisionError, FloatingPointError, OverflowError,
+                np.linalg.LinAlgError) as exc:
+            raise self._breakdown(exc) from None
+        except ValueError as exc:
+            from foamsmc.errors import InputError
+            if isinstance(exc, InputError):
+                raise
+            raise self._breakdown(exc) from None
         finally:
             if self.bar:
                 self.bar.close()
@@ -276,7 +291,23 @@ class OneDSolver:
                 got[0].fill_fraction = frac
         return got
 
+    def _breakdown(self, exc: BaseException) -> "NumericalBreakdown":
+        """The error of a run whose arithmetic broke down, naming the case and the time."""
+        t = self.records[-1].t if getattr(self, "records", None) else 0.0
+        what = str(exc).strip() or type(exc).__name__
+        name = getattr(self.case, "name", None)
+        where = f"{self.case.file} ({name})" if getattr(self.case, "file", None) else \
+            f"case {name}"
+        return NumericalBreakdown(
+            f"1D model of {where}: the numerics broke down after t = {t:.6g} s "
+            f"({type(exc).__name__}: {what[:200]}); check the case's sizes, the press profile "
+            "and numerics.oned (dt_max, cells)")
+
     def _accept(self, old: State, new: State, f, F, its, dt) -> None:
+        state = (new.t, new.h, new.hdot, new.X, F)
+        if not (all(math.isfinite(float(v)) for v in state)
+                and all(np.all(np.isfinite(a)) for a in (new.x, new.v, new.rho, new.A))):
+            raise FloatingPointError(f"a non-finite state at t = {new.t:.6g} s")
         self.temperature.advance(dt, old.h, new.h)
         self.press.accept(new.hdot, F, dt)
         self.steps, self.newton = self.steps + 1, self.newton + its

@@ -71,6 +71,12 @@ def read_target(path: str | Path) -> Target:
         with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):
             mesh = meshio.read(path)
     except (Exception, SystemExit) as exc:
+        undefined = _undefined_node(path) if path.suffix.lower() == ".inp" else None
+        if undefined is not None:
+            element, node, line = undefined
+            raise InputError(f"line {line}: element {element} refers to node {node}, which is "
+                             "not defined (expected every node of an *ELEMENT line in a *NODE "
+                             "block)", file=str(path)) from None
         why = " ".join(said.getvalue().split()) or str(exc)
         raise InputError(f"cannot read the mesh ({why})", file=str(path)) from None
     cells = [c for c in mesh.cells if c.type in _CORNERS and len(c.data)]
@@ -81,6 +87,46 @@ def read_target(path: str | Path) -> Target:
     if not np.isfinite(mesh.points).all():
         raise InputError("the mesh has non-finite node coordinates", file=str(path))
     return Target(np.asarray(mesh.points, dtype=float), cells, path)
+
+
+def _undefined_node(path: Path) -> tuple[int, int, int] | None:
+    """The first element of an Abaqus .inp file referring to a node no *NODE block defines:
+    (element label, node label, line number), None if there is none (or the file cannot be
+    scanned): the reason meshio's reader fails with a bare KeyError."""
+    try:
+        text = path.read_text(errors="replace").splitlines()
+    except OSError:
+        return None
+    nodes, elements, section, pending = set(), [], None, None
+    try:
+        for number, raw in enumerate(text, 1):
+            line = raw.strip()
+            if not line or line.startswith("**"):
+                continue
+            if line.startswith("*"):
+                key = line[1:].split(",")[0].strip().upper()
+                section, pending = ("node" if key == "NODE" else
+                                    "element" if key == "ELEMENT" else None), None
+                continue
+            fields = [f.strip() for f in line.split(",")]
+            if section == "node":
+                nodes.add(int(fields[0]))
+            elif section == "element":
+                values = [int(f) for f in fields if f]
+                if pending is None:
+                    pending = [values[0], values[1:], number]
+                else:
+                    pending[1] += values
+                if not line.endswith(","):
+                    elements.append(tuple(pending))
+                    pending = None
+    except (ValueError, IndexError):
+        return None
+    for element, refs, number in elements:
+        for node in refs:
+            if node not in nodes:
+                return element, node, number
+    return None
 
 
 def _sample_weights(kind: str) -> np.ndarray:
