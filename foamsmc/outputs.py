@@ -109,11 +109,11 @@ class Outputs:
         if not f.is_dir():
             return
         if self.overwrite:
-            if self.files is None and not (f / MARK).is_file() and \
-                    any(p.is_dir() for p in f.iterdir()):
-                raise InputError("holds folders foamsmc did not write there; --overwrite "
-                                 "replaces only a results folder of foamsmc's (give a new or "
-                                 "empty folder)", **where)
+            if self.files is None and not (f / MARK).is_file() and any(f.iterdir()):
+                raise InputError(f"holds files foamsmc did not write (no {MARK} marker); "
+                                 "--overwrite replaces only a results folder of foamsmc's "
+                                 "(give a new or empty folder, or remove this one yourself)",
+                                 **where)
             return
         taken = ([n for n in self.files if (f / n).exists()] if self.files is not None
                  else [p.name for p in f.iterdir()][:1])

@@ -186,10 +186,18 @@ def test_set_overrides_with_bad_list_indices_or_values(item, expect):
 
 # ---------------------------------------------------------------- output locations
 def test_results_are_not_overwritten_unasked_and_the_folder_is_checked_first(tmp_path, capsys):
+    from foamsmc.outputs import MARK
     out = tmp_path / "oned"
     out.mkdir()
     (out / "timeseries.csv").write_text("kept\n")
     args = ["oned", str(ROOT / "tests" / "cases" / "tiny_strip.yaml"), "-q", "-o", str(out)]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert str(out) in err and "--overwrite" in err
+    # a folder foamsmc did not write is not replaced, even when asked
+    assert main(args + ["--overwrite"]) == 2
+    assert "did not write" in capsys.readouterr().err
+    (out / MARK).write_text("results written by foamsmc\n")      # foamsmc's results
     assert main(args) == 2
     err = capsys.readouterr().err
     assert str(out) in err and "--overwrite" in err
@@ -207,8 +215,10 @@ def test_results_are_not_overwritten_unasked_and_the_folder_is_checked_first(tmp
 
 def test_a_failing_command_leaves_the_old_results_and_no_partial_ones(tmp_path, monkeypatch):
     from foamsmc.oned import output
+    from foamsmc.outputs import MARK
     out = tmp_path / "oned"
     out.mkdir()
+    (out / MARK).write_text("results written by foamsmc\n")
     (out / "summary.txt").write_text("old\n")
 
     def broken(result, outdir, wall=None):
@@ -219,7 +229,8 @@ def test_a_failing_command_leaves_the_old_results_and_no_partial_ones(tmp_path, 
     with pytest.raises(OSError):
         main(["oned", str(ROOT / "tests" / "cases" / "tiny_strip.yaml"), "-q", "-o", str(out),
               "--overwrite"])
-    assert [p.name for p in out.iterdir()] == ["summary.txt"]
+    assert sorted(p.name for p in out.iterdir()) == sorted([MARK, "summary.txt"])
+    assert (out / "summary.txt").read_text() == "old\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["oned"]
 
 
@@ -483,13 +494,13 @@ def test_output_handling_never_loses_what_it_was_not_asked_to_replace(
 
 def _refused(target: str, shared: bool, overwrite: bool) -> bool:
     """What the output check must refuse: not a folder; a folder a command owns that holds
-    anything, unless --overwrite and foamsmc wrote it or it holds no folder of the user's
-    (the shared folder's existing files here are never the command's own names)."""
+    anything, unless --overwrite and foamsmc wrote it (the shared folder's existing files here
+    are never the command's own names)."""
     if target in ("file", "under a file"):
         return True
     if shared or target in ("absent", "empty folder"):
         return False
-    return not overwrite or target == "folder with a folder"
+    return not overwrite or target != "marked folder"
 
 
 def test_compare_refuses_a_timeseries_whose_time_goes_back(tmp_path, capsys):
