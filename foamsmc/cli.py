@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from foamsmc import __version__, units
+from foamsmc.characterization import COMPACTION_EXTRAPOLATION, COMPACTION_MAX_LEVELS
 from foamsmc.errors import InputError
 from foamsmc.outputs import Outputs, check_location
 from foamsmc.study import MAX_RUNS as MAX_STUDY_RUNS     # combinations of --vary values
@@ -24,10 +25,8 @@ def _add_set(p: argparse.ArgumentParser, of: str = "case") -> None:
 
 #: Upper bounds of the counting options (docs/refuses.md): beyond them a fit or run only
 #: allocates (``--levels 100000000`` asked numpy for 763 MiB) without describing more.
-MAX_LEVELS = 1000          # an EOS table of 1000 pressure levels is 0.1 bar apart at 100 bar
+MAX_LEVELS = COMPACTION_MAX_LEVELS
 MAX_PROCESSORS = 1024      # as numerics.foam.processors
-#: foamsmc.characterization.compaction.EXTRAPOLATION, for the help (without importing the fits)
-COMPACTION_EXTRAPOLATION = 1.2
 
 
 def _output_path(text: str) -> Path:

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from foamsmc import units
+from foamsmc.characterization import COMPACTION_EXTRAPOLATION, COMPACTION_MAX_LEVELS
 from foamsmc.characterization.report import FitResult, check_fragment, undetermined
 from foamsmc.errors import InputError
 from foamsmc.materials.compaction import check_table
@@ -22,11 +23,9 @@ from foamsmc.tables import read_csv
 
 COLUMNS = ["trial", "hencky_strain", "pressure_bar"]
 
-#: How far beyond a trial's highest pressure its last slope may carry the table (p_max at
-#: most EXTRAPOLATION times the highest pressure of every trial; docs/refuses.md).
-EXTRAPOLATION = 1.2
-#: Pressure levels of a table (foamsmc fit compaction --levels).
-MAX_LEVELS = 1000
+#: How far beyond a trial's highest pressure its last slope may carry the table, and the most
+#: pressure levels of a table (one owner for the fits and the CLI's help: the package).
+EXTRAPOLATION, MAX_LEVELS = COMPACTION_EXTRAPOLATION, COMPACTION_MAX_LEVELS
 #: Trials averaged: their spread (the table's E sd) needs two.
 MIN_TRIALS = 2
 
